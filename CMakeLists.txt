@@ -13,6 +13,13 @@ endif()
 option(CFMPC_BUILD_TESTS "Build the tests" ON)
 option(CFMPC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CFMPC_BUILD_EXAMPLES "Build the examples" ON)
+# CFMPC_SANITIZE: empty, or a -fsanitize= list such as "address,undefined" or "thread". It applies to
+# everything built here (library, tests, examples, benchmarks); timings of such a build mean nothing.
+set(CFMPC_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=<list>), e.g. address,undefined or thread")
+if(CFMPC_SANITIZE)
+  add_compile_options(-fsanitize=${CFMPC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${CFMPC_SANITIZE})
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
