@@ -286,6 +286,19 @@ ScenarioSummary runScenario(const Scenario& scenario, const RunOptions& options)
                    latest.active_contacts, updated ? 1 : 0);
     }
 
+    if (options.observer) {
+      PeriodRecord record;
+      record.tick = i;
+      record.time = t;
+      record.measured_state = &x;
+      record.feedback = step->feedback;
+      record.command = &latest;
+      record.updated = updated;
+      record.applied_torque = &torque;
+      record.step = step;
+      options.observer(record);
+    }
+
     step = &simulator.step(torque);
     if (step->plant && step->plant->any_torque_clamped) ++summary.torque_clamped_periods;
     if (step->status != PlantStatus::Ok) {

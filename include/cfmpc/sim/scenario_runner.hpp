@@ -6,13 +6,17 @@
 // the end-effector position and contact-force RMSEs and the largest force of the human.
 // Optionally it writes log.csv, summary.json and gnuplot plots into a directory.
 
+#include <Eigen/Core>
+#include <functional>
 #include <iosfwd>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/sim/simulator.hpp"
 
 namespace cfmpc {
 
@@ -51,10 +55,24 @@ struct ScenarioSummary {
   }
 };
 
+// What the runner saw in one control period, handed to RunOptions::observer before the plant steps.
+struct PeriodRecord {
+  long tick = 0;
+  double time = 0.0;                                   // [s]
+  const Eigen::VectorXd* measured_state = nullptr;     // x̃ = (q, v) the controller was given
+  Span<ContactFeedback> feedback;                      // the feedback it was given
+  const Command* command = nullptr;                    // the latest update's result (valid if `updated`)
+  bool updated = false;                                // an update ran in this period
+  const Eigen::VectorXd* applied_torque = nullptr;     // what goes to the plant
+  const SimulatorStep* step = nullptr;                 // the simulator's state at `time` (true contacts)
+};
+
 struct RunOptions {
   std::string output_directory;   // empty: write nothing
   bool plots = true;              // draw PNGs with gnuplot (when writing)
   std::ostream* progress = nullptr;  // a line per simulated second, if set
+  // Called every control period (recording states for benchmarks, soak checks); may be empty.
+  std::function<void(const PeriodRecord&)> observer;
 };
 
 // Throws std::invalid_argument on settings the library rejects (the model, the controller, the
