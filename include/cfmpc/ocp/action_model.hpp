@@ -16,6 +16,19 @@
 
 namespace cfmpc {
 
+// The shape of F when it is an Euler step of a second-order system on x = (q, v), q̈ = a(x, u):
+//   F_x = E + G A_x,  F_u = G A_u,   E = [I  Δt·I; 0  I],  G = [c·I; Δt·I],
+// with A_x = ∂q̈/∂x, A_u = ∂q̈/∂u, and c = Δt² for semi-implicit Euler (q⁺ = q + Δt v⁺), 0 for explicit.
+// E and G are sparse, so the backward pass forms F_xᵀ V F_x and its kin from A_x and A_u in about half
+// the flops of the dense products (BoxFddp). An action that sets it fills F_x and F_u as well.
+struct EulerStepStructure {
+  bool valid = false;               // false: only the dense F_x, F_u describe the dynamics
+  double time_step = 0.0;           // Δt
+  double position_gain = 0.0;       // c
+  Eigen::MatrixXd acceleration_dx;  // n x nx, A_x
+  Eigen::MatrixXd acceleration_du;  // n x nu, A_u
+};
+
 struct ActionData {
   ActionData(int nx, int nu)
       : xnext(Eigen::VectorXd::Zero(nx)),
@@ -37,6 +50,7 @@ struct ActionData {
   Eigen::MatrixXd Lxx;    // nx x nx
   Eigen::MatrixXd Lxu;    // nx x nu
   Eigen::MatrixXd Luu;    // nu x nu
+  EulerStepStructure euler;  // set by calcDiff of actions that are Euler steps (see above)
 };
 
 class ActionModel {

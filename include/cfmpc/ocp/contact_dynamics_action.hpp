@@ -32,16 +32,16 @@ struct ContactDynamicsData : ActionData {
       : ActionData(2 * model.nv(), nu),
         node(model, with_gravity_torque),
         dynamics(model),
-        acceleration_dq(Eigen::MatrixXd::Zero(model.nv(), model.nv())),
         contact_torque_dq(Eigen::MatrixXd::Zero(model.nv(), model.nv())),
         control(Eigen::VectorXd::Zero(nu)) {
     point_forces.reserve(static_cast<size_t>(model.nq()));
+    euler.acceleration_dx = Eigen::MatrixXd::Zero(model.nv(), 2 * model.nv());
+    euler.acceleration_du = Eigen::MatrixXd::Zero(model.nv(), nu);
   }
   NodeWorkspace node;                     // kinematics, predicted contacts, g(q) for the costs
   Data dynamics;                          // forward dynamics and its derivatives
   std::vector<PointForce> point_forces;   // ≤ n, the predicted λ_i at their points
   std::vector<std::unique_ptr<CostData>> costs;
-  Eigen::MatrixXd acceleration_dq;        // n x n, total ∂q̈/∂q including ∂λ/∂q
   Eigen::MatrixXd contact_torque_dq;      // n x n, Σ J_iᵀ ∂λ_i/∂q
   Eigen::VectorXd control;                // nu, u as the costs see it
   bool dynamics_ok = false;               // forward dynamics succeeded in the last calc
@@ -174,17 +174,23 @@ inline void ContactDynamicsAction::calcDiff(ActionData& data, const Eigen::Ref<c
   d.node.differentiate(*model_);
   forwardDynamicsDerivatives(*model_, d.dynamics, q, v, d.point_forces);
 
-  d.acceleration_dq = d.dynamics.ddq_dq;
+  // A_x = (∂q̈/∂q, ∂q̈/∂v), the first with ∂λ/∂q; A_u = M⁻¹.
+  auto a_q = d.euler.acceleration_dx.leftCols(n);
+  a_q = d.dynamics.ddq_dq;
   if (!d.node.contacts().empty()) {
     d.contact_torque_dq.setZero();
     for (const ContactState& c : d.node.contacts()) d.contact_torque_dq.noalias() += c.jacobian.transpose() * c.force_dq;
-    d.acceleration_dq.noalias() += d.dynamics.Minv.lazyProduct(d.contact_torque_dq);
+    a_q.noalias() += d.dynamics.Minv.lazyProduct(d.contact_torque_dq);
   }
+  d.euler.acceleration_dx.rightCols(n) = d.dynamics.ddq_dv;
+  d.euler.acceleration_du = d.dynamics.Minv;
 
   const double dt = time_step_;
-  const auto& a_q = d.acceleration_dq;
-  const auto& a_v = d.dynamics.ddq_dv;
-  const auto& a_u = d.dynamics.Minv;
+  d.euler.valid = true;
+  d.euler.time_step = dt;
+  d.euler.position_gain = integrator_ == EulerIntegrator::SemiImplicit ? dt * dt : 0.0;
+  const auto a_v = d.euler.acceleration_dx.rightCols(n);
+  const auto& a_u = d.euler.acceleration_du;
   auto Fqq = d.Fx.topLeftCorner(n, n), Fqv = d.Fx.topRightCorner(n, n);
   auto Fvq = d.Fx.bottomLeftCorner(n, n), Fvv = d.Fx.bottomRightCorner(n, n);
   Fvq = dt * a_q;

@@ -73,6 +73,9 @@ struct BoxFddpSettings {
 
   bool box_qp_while_infeasible = true;  // false: Crocoddyl's clamp-only step while gaps are open
   BoxQpSettings box_qp;
+  // Use EulerStepStructure when a node provides it (F_xᵀ V F_x from A_x, A_u: half the flops); false
+  // forms the dense products from F_x, F_u, which is how the two are compared in tests.
+  bool use_euler_structure = true;
   double time_budget = std::numeric_limits<double>::infinity();  // seconds of wall time per solve
 };
 
@@ -134,6 +137,7 @@ class BoxFddp {
     Eigen::MatrixXd Quu;                // nu x nu
     Eigen::MatrixXd Quu_regularized;    // nu x nu, Q_uu + μI
     Eigen::MatrixXd Vxx_Fu;             // nx x nu, V_xx,t+1 F_u
+    Eigen::MatrixXd Gt_Vxx_Fu;          // nx/2 x nu, Gᵀ V_xx,t+1 F_u (Euler structure)
     Eigen::MatrixXd K_transposed;       // nx x nu, Kᵀ as the box-QP computes it
     Eigen::VectorXd Quu_k;              // nu
     Eigen::VectorXd control_step_lower;  // nu, u_lower − u_t: the box in δu
@@ -152,6 +156,8 @@ class BoxFddp {
   bool evaluateIterate();
   void computeGaps();
   bool backwardPass();
+  void expandDense(const ActionData& d, NodeWorkspace& w, const Eigen::MatrixXd& Vxx_next);
+  void expandEuler(const ActionData& d, NodeWorkspace& w, const Eigen::MatrixXd& Vxx_next);
   bool computePolicy(int t);
   bool derivativesFinite() const;
   bool tryStep(double alpha, double& trial_cost, double& gap_step_product);
@@ -181,6 +187,13 @@ class BoxFddp {
   std::vector<Eigen::MatrixXd> K_;        // T x nu(t) x nx, feedback gains
   std::vector<NodeWorkspace> nodes_;      // T
   Eigen::MatrixXd Fx_T_Vxx_;              // nx x nx, F_xᵀ V_xx,t+1
+  // Euler structure (EulerStepStructure), n = nx/2:
+  Eigen::MatrixXd Vxx_G_;                 // nx x n, V_xx,t+1 G
+  Eigen::MatrixXd Vxx_Fx_;                // nx x nx, V_xx,t+1 F_x
+  Eigen::MatrixXd Gt_Vxx_Fx_;             // n x nx, Gᵀ V_xx,t+1 F_x
+  Eigen::VectorXd Gt_Vx_next_;            // n, Gᵀ V'_x
+  Eigen::MatrixXd A_x_transposed_;        // nx x n, A_xᵀ: contiguous columns for the products below
+  Eigen::MatrixXd A_u_transposed_;        // nu x n, A_uᵀ (nu: the largest of the nodes)
   Eigen::VectorXd Vx_next_;               // nx, V'_x = V_x,t+1 + V_xx,t+1 f_t+1
   Eigen::VectorXd state_step_;            // nx, x̂_t = xs_try_t − xs_t
 
@@ -215,6 +228,104 @@ bool sumIsFinite(const Eigen::MatrixBase<Derived>& m) {
 }
 }  // namespace detail
 
+namespace detail {
+// The products of one node of the backward pass with n = N and nu = N (full actuation) fixed at compile
+// time, or Dynamic. At these sizes (14 x 7 times 7 x 14) Eigen's blocked GEMM spends more on packing than
+// on flops; fixed sizes give unrolled kernels, and left factors are kept column-major (A_xᵀ is stored)
+// so that every product runs on contiguous columns (callgrind: 2.9k instructions per 14 x 7 x 14
+// product, against 5.7k for the GEMM and 4.6k with a transposed left factor).
+template <int N>
+struct NodeKernels {
+  static constexpr int NX = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N;
+  template <int R, int C>
+  using Map = Eigen::Map<Eigen::Matrix<double, R, C>>;
+  template <int R, int C>
+  using ConstMap = Eigen::Map<const Eigen::Matrix<double, R, C>>;
+
+  struct EulerBuffers {
+    Eigen::MatrixXd &VG, &VFx, &GtVFx, &A_xT, &A_uT;
+    Eigen::VectorXd& Gtv;
+  };
+  struct NodeModel {
+    Eigen::MatrixXd &Qxx, &Qxu, &Quu, &VFu, &GtVFu;
+    Eigen::VectorXd &Qx, &Qu;
+  };
+
+  // See BoxFddp::expandEuler.
+  static void expandEuler(const ActionData& d, const Eigen::MatrixXd& V_next, const Eigen::VectorXd& v_next,
+                          const EulerBuffers& b, const NodeModel& q) {
+    const EulerStepStructure& e = d.euler;
+    const Eigen::Index n = b.Gtv.size(), nx = 2 * n, nu = q.Qu.size();
+    const double dt = e.time_step, c = e.position_gain;
+    ConstMap<NX, NX> V(V_next.data(), nx, nx);
+    ConstMap<NX, 1> v(v_next.data(), nx);
+    Map<NX, N> VG(b.VG.data(), nx, n);
+    Map<NX, NX> VFx(b.VFx.data(), nx, nx);
+    Map<N, NX> GtVFx(b.GtVFx.data(), n, nx);
+    Map<NX, N> A_xT(b.A_xT.data(), nx, n);
+    Map<N, 1> Gtv(b.Gtv.data(), n);
+    Map<NX, NX> Qxx(q.Qxx.data(), nx, nx);
+    Map<NX, 1> Qx(q.Qx.data(), nx);
+
+    A_xT = ConstMap<N, NX>(e.acceleration_dx.data(), n, nx).transpose();
+    VG = c * V.leftCols(n) + dt * V.rightCols(n);
+    VFx.leftCols(n) = V.leftCols(n);
+    VFx.rightCols(n) = dt * V.leftCols(n) + V.rightCols(n);
+    VFx.noalias() += VG.lazyProduct(A_xT.transpose());
+    GtVFx = c * VFx.topRows(n) + dt * VFx.bottomRows(n);
+    Qxx = ConstMap<NX, NX>(d.Lxx.data(), nx, nx);
+    Qxx.topRows(n) += VFx.topRows(n);
+    Qxx.bottomRows(n) += dt * VFx.topRows(n) + VFx.bottomRows(n);
+    Qxx.noalias() += A_xT.lazyProduct(GtVFx);
+
+    Gtv = c * v.head(n) + dt * v.tail(n);
+    Qx = ConstMap<NX, 1>(d.Lx.data(), nx);
+    Qx.head(n) += v.head(n);
+    Qx.tail(n) += dt * v.head(n) + v.tail(n);
+    Qx.noalias() += A_xT.lazyProduct(Gtv);
+    if (nu == 0) return;
+
+    ConstMap<N, N> A_u(e.acceleration_du.data(), n, nu);
+    Map<N, N> A_uT(b.A_uT.data(), nu, n);
+    Map<NX, N> VFu(q.VFu.data(), nx, nu);
+    Map<N, N> GtVFu(q.GtVFu.data(), n, nu);
+    Map<NX, N> Qxu(q.Qxu.data(), nx, nu);
+    Map<N, 1> Qu(q.Qu.data(), nu);
+    Map<N, N> Quu(q.Quu.data(), nu, nu);
+    A_uT = A_u.transpose();
+    VFu.noalias() = VG.lazyProduct(A_u);
+    GtVFu = c * VFu.topRows(n) + dt * VFu.bottomRows(n);
+    Qu = ConstMap<N, 1>(d.Lu.data(), nu);
+    Qu.noalias() += A_uT.lazyProduct(Gtv);
+    Qxu = ConstMap<NX, N>(d.Lxu.data(), nx, nu);
+    Qxu.topRows(n) += VFu.topRows(n);
+    Qxu.bottomRows(n) += dt * VFu.topRows(n) + VFu.bottomRows(n);
+    Qxu.noalias() += A_xT.lazyProduct(GtVFu);
+    Quu = ConstMap<N, N>(d.Luu.data(), nu, nu);
+    Quu.noalias() += A_uT.lazyProduct(GtVFu);
+  }
+
+  // V_x += Q_xu k, V_xx += Q_xu K.
+  static void updateValue(const Eigen::MatrixXd& Qxu_buffer, const Eigen::VectorXd& k_buffer,
+                          const Eigen::MatrixXd& K_buffer, Eigen::VectorXd& Vx_buffer, Eigen::MatrixXd& Vxx_buffer) {
+    const Eigen::Index nx = Qxu_buffer.rows(), nu = Qxu_buffer.cols();
+    ConstMap<NX, N> Qxu(Qxu_buffer.data(), nx, nu);
+    Map<NX, NX> Vxx(Vxx_buffer.data(), nx, nx);
+    Map<NX, 1> Vx(Vx_buffer.data(), nx);
+    Vx.noalias() += Qxu.lazyProduct(ConstMap<N, 1>(k_buffer.data(), nu));
+    Vxx.noalias() += Qxu.lazyProduct(ConstMap<N, NX>(K_buffer.data(), nu, nx));
+  }
+};
+
+// Calls f(NodeKernels<N>{}) with N fixed for the arms we ship (n = nu = 7, and 6), Dynamic otherwise.
+template <class F>
+void withNodeKernels(Eigen::Index nx, Eigen::Index nu, F&& f) {
+  if (nx == 14 && (nu == 7 || nu == 0)) f(NodeKernels<7>{});
+  else if (nx == 12 && (nu == 6 || nu == 0)) f(NodeKernels<6>{});
+  else f(NodeKernels<Eigen::Dynamic>{});
+}
+}  // namespace detail
+
 inline BoxFddp::NodeWorkspace::NodeWorkspace(int nx, int nu, const BoxQpSettings& box_qp_settings)
     : Qx(Eigen::VectorXd::Zero(nx)),
       Qu(Eigen::VectorXd::Zero(nu)),
@@ -223,6 +334,7 @@ inline BoxFddp::NodeWorkspace::NodeWorkspace(int nx, int nu, const BoxQpSettings
       Quu(Eigen::MatrixXd::Zero(nu, nu)),
       Quu_regularized(Eigen::MatrixXd::Zero(nu, nu)),
       Vxx_Fu(Eigen::MatrixXd::Zero(nx, nu)),
+      Gt_Vxx_Fu(Eigen::MatrixXd::Zero(nx / 2, nu)),
       K_transposed(Eigen::MatrixXd::Zero(nx, nu)),
       Quu_k(Eigen::VectorXd::Zero(nu)),
       control_step_lower(Eigen::VectorXd::Zero(nu)),
@@ -255,6 +367,11 @@ inline BoxFddp::BoxFddp(ShootingProblem& problem, BoxFddpSettings settings)
       horizon_(problem.horizon()),
       nx_(problem.nx()),
       Fx_T_Vxx_(Eigen::MatrixXd::Zero(problem.nx(), problem.nx())),
+      Vxx_G_(Eigen::MatrixXd::Zero(problem.nx(), problem.nx() / 2)),
+      Vxx_Fx_(Eigen::MatrixXd::Zero(problem.nx(), problem.nx())),
+      Gt_Vxx_Fx_(Eigen::MatrixXd::Zero(problem.nx() / 2, problem.nx())),
+      Gt_Vx_next_(Eigen::VectorXd::Zero(problem.nx() / 2)),
+      A_x_transposed_(Eigen::MatrixXd::Zero(problem.nx(), problem.nx() / 2)),
       Vx_next_(Eigen::VectorXd::Zero(problem.nx())),
       state_step_(Eigen::VectorXd::Zero(problem.nx())) {
   validate(settings_);
@@ -280,6 +397,9 @@ inline BoxFddp::BoxFddp(ShootingProblem& problem, BoxFddpSettings settings)
     trial_data_.push_back(problem.runningModel(t).createData());
   }
   trial_data_.push_back(problem.terminalModel().createData());
+  int nu_max = 0;
+  for (int t = 0; t < horizon_; ++t) nu_max = std::max(nu_max, problem.nu(t));
+  A_u_transposed_ = Eigen::MatrixXd::Zero(nu_max, nx_ / 2);
   result_.regularization = regularization_;
 }
 
@@ -416,24 +536,19 @@ inline bool BoxFddp::backwardPass() {
       Vxx_gap_[t + 1].noalias() = Vxx_[t + 1] * gaps_[t + 1];
       Vx_next_ = Vx_[t + 1] + Vxx_gap_[t + 1];
     }
-    Fx_T_Vxx_.noalias() = d.Fx.transpose() * Vxx_[t + 1];
-    w.Qx = d.Lx;
-    w.Qx.noalias() += d.Fx.transpose() * Vx_next_;
-    w.Qxx = d.Lxx;
-    w.Qxx.noalias() += Fx_T_Vxx_ * d.Fx;
+    const EulerStepStructure& euler = d.euler;
+    if (settings_.use_euler_structure && euler.valid && 2 * euler.acceleration_dx.rows() == nx_ &&
+        euler.acceleration_du.cols() == w.Qu.size())
+      expandEuler(d, w, Vxx_[t + 1]);
+    else
+      expandDense(d, w, Vxx_[t + 1]);
     Vx_[t] = w.Qx;
     Vxx_[t] = w.Qxx;
     if (w.Qu.size() > 0) {
-      w.Vxx_Fu.noalias() = Vxx_[t + 1] * d.Fu;
-      w.Qu = d.Lu;
-      w.Qu.noalias() += d.Fu.transpose() * Vx_next_;
-      w.Qxu = d.Lxu;
-      w.Qxu.noalias() += Fx_T_Vxx_ * d.Fu;
-      w.Quu = d.Luu;
-      w.Quu.noalias() += d.Fu.transpose() * w.Vxx_Fu;
       if (!computePolicy(ti)) return false;
-      Vx_[t].noalias() += w.Qxu * k_[t];
-      Vxx_[t].noalias() += w.Qxu * K_[t];
+      detail::withNodeKernels(nx_, w.Qu.size(), [&](auto kernels) {
+        decltype(kernels)::updateValue(w.Qxu, k_[t], K_[t], Vx_[t], Vxx_[t]);
+      });
       w.Quu_k.noalias() = w.Quu * k_[t];
       control_gradient_ += w.Qu.dot(k_[t]);
       control_curvature_ += k_[t].dot(w.Quu_k);
@@ -451,6 +566,38 @@ inline bool BoxFddp::backwardPass() {
     }
   }
   return std::isfinite(control_gradient_ + control_curvature_ + gap_gradient_ + gap_curvature_);
+}
+
+// The local model Q of node t from its derivatives and the next node's value (V_x', V_xx,t+1):
+//   Q_x = L_x + F_xᵀ V_x',  Q_u = L_u + F_uᵀ V_x',
+//   Q_xx = L_xx + F_xᵀ V_xx F_x,  Q_xu = L_xu + F_xᵀ V_xx F_u,  Q_uu = L_uu + F_uᵀ V_xx F_u.
+inline void BoxFddp::expandDense(const ActionData& d, NodeWorkspace& w, const Eigen::MatrixXd& Vxx_next) {
+  Fx_T_Vxx_.noalias() = d.Fx.transpose() * Vxx_next;
+  w.Qx = d.Lx;
+  w.Qx.noalias() += d.Fx.transpose() * Vx_next_;
+  w.Qxx = d.Lxx;
+  w.Qxx.noalias() += Fx_T_Vxx_ * d.Fx;
+  if (w.Qu.size() == 0) return;
+  w.Vxx_Fu.noalias() = Vxx_next * d.Fu;
+  w.Qu = d.Lu;
+  w.Qu.noalias() += d.Fu.transpose() * Vx_next_;
+  w.Qxu = d.Lxu;
+  w.Qxu.noalias() += Fx_T_Vxx_ * d.Fu;
+  w.Quu = d.Luu;
+  w.Quu.noalias() += d.Fu.transpose() * w.Vxx_Fu;
+}
+
+
+// The same with F_x = E + G A_x, F_u = G A_u (EulerStepStructure): products with E = [I Δt·I; 0 I] and
+// G = [c·I; Δt·I] are sums of blocks, so only A_x and A_u are multiplied:
+//   V F_x = V E + (V G) A_x,  F_xᵀ Y = Eᵀ Y + A_xᵀ (Gᵀ Y),  V F_u = (V G) A_u,  F_uᵀ Y = A_uᵀ (Gᵀ Y),
+// about half the flops of the dense products.
+inline void BoxFddp::expandEuler(const ActionData& d, NodeWorkspace& w, const Eigen::MatrixXd& Vxx_next) {
+  detail::withNodeKernels(nx_, w.Qu.size(), [&](auto kernels) {
+    decltype(kernels)::expandEuler(d, Vxx_next, Vx_next_,
+                                   {Vxx_G_, Vxx_Fx_, Gt_Vxx_Fx_, A_x_transposed_, A_u_transposed_, Gt_Vx_next_},
+                                   {w.Qxx, w.Qxu, w.Quu, w.Vxx_Fu, w.Gt_Vxx_Fu, w.Qx, w.Qu});
+  });
 }
 
 // Mastalli's feasibility-driven nonlinear rollout: xs_try,0 = x̃ − (1 − α) f_0, u_try,t = clamp(u_t + α k_t +

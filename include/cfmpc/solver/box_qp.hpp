@@ -239,20 +239,46 @@ void BoxQp::solveFreeInPlace(Eigen::MatrixBase<Rhs>& rhs) const {
   masked_factor_.solveInPlace(rhs);
 }
 
+namespace detail {
+// lhs ← lhs (L Lᵀ)⁻¹ by columns: Y Lᵀ = X forward, Y_i = (X_i − Σ_{k<i} L_ik Y_k) / L_ii, then Z L = Y
+// backward, Z_i = (Y_i − Σ_{k>i} L_ki Z_k) / L_ii. Rows is the column length, fixed at compile time for
+// the arms we ship (callgrind: 14-row columns run in about half the instructions of dynamic ones).
+template <int Rows, class Lhs>
+void solveOnTheRightByColumns(const Eigen::MatrixXd& L, Lhs& lhs) {
+  const Eigen::Index n = L.rows();
+  Eigen::Map<Eigen::Matrix<double, Rows, Eigen::Dynamic>, 0, Eigen::OuterStride<>> x(
+      lhs.derived().data(), lhs.rows(), lhs.cols(), Eigen::OuterStride<>(lhs.derived().outerStride()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (Eigen::Index k = 0; k < i; ++k) x.col(i) -= L(i, k) * x.col(k);
+    x.col(i) *= 1.0 / L(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    for (Eigen::Index k = i + 1; k < n; ++k) x.col(i) -= L(k, i) * x.col(k);
+    x.col(i) *= 1.0 / L(i, i);
+  }
+}
+}  // namespace detail
+
 template <class Lhs>
 void BoxQp::solveFreeOnTheRight(Eigen::MatrixBase<Lhs>& lhs) const {
   const Eigen::MatrixXd& L = masked_factor_.matrixLLT();  // lower triangle holds L, H̃ = L Lᵀ
   for (int i = 0; i < n_; ++i)
     if (!factored_free_(i)) lhs.col(i).setZero();
-  // Y Lᵀ = X, forward over columns: Y_i = (X_i − Σ_{k<i} L_ik Y_k) / L_ii.
-  for (int i = 0; i < n_; ++i) {
-    for (int k = 0; k < i; ++k) lhs.col(i) -= L(i, k) * lhs.col(k);
-    lhs.col(i) *= 1.0 / L(i, i);
-  }
-  // Z L = Y, backward over columns: Z_i = (Y_i − Σ_{k>i} L_ki Z_k) / L_ii.
-  for (int i = n_ - 1; i >= 0; --i) {
-    for (int k = i + 1; k < n_; ++k) lhs.col(i) -= L(k, i) * lhs.col(k);
-    lhs.col(i) *= 1.0 / L(i, i);
+  if constexpr (Lhs::IsRowMajor) {
+    for (int i = 0; i < n_; ++i) {
+      for (int k = 0; k < i; ++k) lhs.col(i) -= L(i, k) * lhs.col(k);
+      lhs.col(i) *= 1.0 / L(i, i);
+    }
+    for (int i = n_ - 1; i >= 0; --i) {
+      for (int k = i + 1; k < n_; ++k) lhs.col(i) -= L(k, i) * lhs.col(k);
+      lhs.col(i) *= 1.0 / L(i, i);
+    }
+  } else if (lhs.rows() == 14) {
+    detail::solveOnTheRightByColumns<14>(L, lhs);
+  } else if (lhs.rows() == 12) {
+    detail::solveOnTheRightByColumns<12>(L, lhs);
+  } else {
+    detail::solveOnTheRightByColumns<Eigen::Dynamic>(L, lhs);
   }
 }
 
