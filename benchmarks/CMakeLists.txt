@@ -19,8 +19,14 @@ endfunction()
 
 cfmpc_add_benchmark(cfmpc_bench_dynamics bench_dynamics.cpp)
 cfmpc_add_benchmark(cfmpc_bench_solver bench_solver.cpp)
+cfmpc_add_benchmark(cfmpc_bench_mpc bench_mpc.cpp)
+# The scenarios are not installed; the installed binary is pointed at them with --scenario-dir.
+target_compile_definitions(cfmpc_bench_mpc PRIVATE CFMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 
-install(TARGETS cfmpc_bench_dynamics cfmpc_bench_solver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The driver of scripts/count-instructions.sh: a build-tree tool, not installed.
+cfmpc_add_benchmark(cfmpc_count_update count_update.cpp)
+
+install(TARGETS cfmpc_bench_dynamics cfmpc_bench_solver cfmpc_bench_mpc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # Smoke test: builds and runs each matched benchmark briefly, twice so that the statistics run too.
 # It checks only that the benchmarks run; it asserts nothing about their timings.
@@ -36,4 +42,9 @@ if(CFMPC_BUILD_TESTS)
     COMMAND cfmpc_bench_solver --benchmark_min_time=0.01 --benchmark_repetitions=1
             "--benchmark_filter=BM_(NodeCalcDiff|SolverIteration|SolverConvergedWarm)/contacts:[02]")
   set_tests_properties(BenchSolverSmoke PROPERTIES LABELS benchmark TIMEOUT 300 FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
+  # The first 6 s of each scenario (obstacle's first contact is at 5.1 s, hybrid's at ~3 s): recording
+  # the whole of both would take about half a minute.
+  add_test(NAME BenchMpcSmoke
+    COMMAND cfmpc_bench_mpc --benchmark_min_time=0.01 --benchmark_repetitions=1 --scenario-seconds=6)
+  set_tests_properties(BenchMpcSmoke PROPERTIES LABELS benchmark TIMEOUT 300 FAIL_REGULAR_EXPRESSION "ERROR OCCURRED")
 endif()

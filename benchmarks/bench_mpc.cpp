@@ -1,0 +1,229 @@
+// The MPC update as the closed loop runs it, cfmpc::Controller::update (references, contact feedback
+// into springs, the warm start, Box-FDDP), replayed on recorded closed-loop inputs:
+//   BM_MpcUpdate/contacts:0..2           the benchmark OCP's protocol (benchmark-ocp.md), one Box-FDDP
+//                                        iteration per update;
+//   BM_MpcUpdateConverged/contacts:0..2  the same, solved to the stopping tolerance 5e-5 (≤ 10 iterations);
+//   BM_MpcUpdateScenario/obstacle|hybrid every update of the scenario's closed loop, its own settings.
+// Counters: per-call median and worst wall time [µs], the rate 1e3 / median [kHz], mean solver
+// iterations and active contacts per update, the fraction of updates that converged.
+//
+// Usage: cfmpc_bench_mpc [benchmark flags] [--scenario-dir=DIR] [--scenario-seconds=S] [path/to/lwr4plus.urdf]
+//   --scenario-dir      where obstacle.yaml and hybrid.yaml are (default: the source tree's examples/scenarios)
+//   --scenario-seconds  record and replay only the first S seconds of each scenario (default: all of it)
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/sim/scenario_runner.hpp"
+#include "model_path.hpp"
+#include "mpc_protocol.hpp"
+
+namespace {
+
+using cfmpc::bench::die;
+using cfmpc::bench::Recording;
+using cfmpc::bench::RecordedUpdate;
+
+std::string g_urdf_path;
+std::string g_scenario_dir = CFMPC_SOURCE_SCENARIO_DIR;
+double g_scenario_seconds = 0.0;  // 0: the whole scenario
+
+// Recordings are made once per process (SetUp of every repetition would redo them otherwise).
+const Recording& protocolRecording(int contacts, int iterations) {
+  static std::map<std::pair<int, int>, Recording> cache;
+  const auto key = std::make_pair(contacts, iterations);
+  auto it = cache.find(key);
+  if (it == cache.end())
+    it = cache.emplace(key, cfmpc::bench::recordEpisode(g_urdf_path, contacts, cfmpc::bench::protocolSettings(iterations)))
+             .first;
+  return it->second;
+}
+
+// A replayed command must equal the recorded one: then the replay is the closed loop, update for
+// update, and its warm starts are the ones the loop had.
+void checkReplay(const cfmpc::Command& command, const RecordedUpdate& recorded, size_t index, bool accept_rejected_feedback) {
+  const bool solved = command.status == cfmpc::ControllerStatus::Ok ||
+                      (accept_rejected_feedback && command.status == cfmpc::ControllerStatus::FeedbackRejected);
+  if (!solved) die("update " + std::to_string(index) + ": status " + cfmpc::toString(command.status));
+  if ((command.torque - recorded.torque).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + recorded.torque.cwiseAbs().maxCoeff()))
+    die("update " + std::to_string(index) + ": the replayed command differs from the recorded closed loop's");
+}
+
+double median(std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// Times updates 1, 2, … of the recording through a Controller carried along, so that each is
+// warm-started by the controller from its predecessor, as in the loop. Update 0, the loop's cold
+// start, primes a fresh controller untimed; after the last update a fresh controller starts over.
+// In a scenario the controller may reject some noisy feedback and still solve (FeedbackRejected),
+// and its contact count varies, so the median per count is reported too.
+void replay(benchmark::State& state, const Recording& recording, bool scenario) {
+  const auto& updates = recording.updates;
+  if (updates.size() < 2) die("a recording needs at least two updates");
+  const auto fresh = [&] {
+    auto controller = std::make_unique<cfmpc::Controller>(recording.model, recording.settings, recording.references);
+    checkReplay(controller->update(updates[0].time, updates[0].state, updates[0].feedback), updates[0], 0,
+                scenario);
+    return controller;
+  };
+  auto controller = fresh();
+  const auto calls = static_cast<size_t>(state.max_iterations);
+  std::vector<double> call_us;  // per-call wall time [µs]
+  std::vector<int> call_contacts;
+  call_us.reserve(calls);
+  call_contacts.reserve(calls);
+  double iterations = 0.0, converged = 0.0;
+  size_t k = 1;
+  for (auto _ : state) {
+    if (k == updates.size()) {
+      state.PauseTiming();
+      controller = fresh();
+      k = 1;
+      state.ResumeTiming();
+    }
+    const RecordedUpdate& in = updates[k];
+    const auto start = std::chrono::steady_clock::now();
+    const cfmpc::Command& command = controller->update(in.time, in.state, in.feedback);
+    const auto stop = std::chrono::steady_clock::now();
+    call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    checkReplay(command, in, k, scenario);
+    call_contacts.push_back(command.active_contacts);
+    iterations += command.iterations;
+    converged += command.solver_status == cfmpc::SolverStatus::Converged ? 1.0 : 0.0;
+    ++k;
+  }
+  const double n = static_cast<double>(call_us.size());
+  double contacts_sum = 0.0;
+  for (int c : call_contacts) contacts_sum += c;
+  if (scenario) {
+    const int most = call_contacts.empty() ? 0 : *std::max_element(call_contacts.begin(), call_contacts.end());
+    for (int c = 0; c <= most; ++c) {
+      std::vector<double> subset;
+      for (size_t i = 0; i < call_us.size(); ++i)
+        if (call_contacts[i] == c) subset.push_back(call_us[i]);
+      if (!subset.empty()) state.counters["median_us_" + std::to_string(c) + "c"] = median(subset);
+    }
+  }
+  const double worst = call_us.empty() ? std::nan("") : *std::max_element(call_us.begin(), call_us.end());
+  const double mid = median(call_us);
+  state.counters["median_us"] = mid;
+  state.counters["worst_us"] = worst;
+  state.counters["rate_kHz"] = 1e3 / mid;
+  state.counters["solver_iterations"] = iterations / n;
+  state.counters["converged"] = converged / n;
+  state.counters["contacts"] = contacts_sum / n;
+}
+
+void BM_MpcUpdate(benchmark::State& state) {
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false);
+}
+
+void BM_MpcUpdateConverged(benchmark::State& state) {
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 10), false);
+}
+
+void statistics(benchmark::internal::Benchmark* b) {
+  b->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+  b->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); });
+  b->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
+}
+
+void contactCounts(benchmark::internal::Benchmark* b) {
+  b->ArgName("contacts")->Arg(0)->Arg(1)->Arg(2);
+  statistics(b);
+}
+
+BENCHMARK(BM_MpcUpdate)->Apply(contactCounts);
+BENCHMARK(BM_MpcUpdateConverged)->Apply(contactCounts);
+
+// The scenario's closed loop (cfmpc_scenario's, the simulator as the robot), recorded once: every
+// update's time, measured state and feedback, and its command.
+Recording recordScenario(const cfmpc::Scenario& scenario) {
+  Recording r;
+  r.model = std::make_shared<const cfmpc::Model>(cfmpc::loadUrdf(scenario.model_path));
+  r.settings = scenario.controller;
+  r.references = std::make_shared<const cfmpc::PiecewiseTrajectory>(scenario.reference);
+  cfmpc::RunOptions options;
+  options.observer = [&r](const cfmpc::PeriodRecord& period) {
+    if (!period.updated) return;
+    RecordedUpdate u;
+    u.time = period.time;
+    u.state = *period.measured_state;
+    u.feedback.assign(period.feedback.begin(), period.feedback.end());
+    u.torque = period.command->torque;
+    r.updates.push_back(std::move(u));
+  };
+  const cfmpc::ScenarioSummary summary = cfmpc::runScenario(scenario, options);
+  if (summary.plant_failed) die("scenario " + scenario.name + ": the plant failed");
+  std::fprintf(stderr, "recorded %s: %zu updates, statuses", scenario.name.c_str(), r.updates.size());
+  for (const auto& [status, count] : summary.status_counts) std::fprintf(stderr, " %s %d", status.c_str(), count);
+  std::fprintf(stderr, "\n");
+  return r;
+}
+
+// One repetition replays the whole recording once (its first update untimed), so every repetition
+// times the same updates, with and without contact.
+void registerScenario(const std::string& name) {
+  std::vector<std::string> overrides;
+  // A shorter run; its phases (figure windows, which the controller never sees) may end after it.
+  if (g_scenario_seconds > 0.0) overrides = {"duration=" + std::to_string(g_scenario_seconds), "metrics.phases=[]"};
+  auto scenario = std::make_shared<cfmpc::Scenario>(cfmpc::loadScenario(g_scenario_dir + "/" + name + ".yaml", overrides));
+  if (scenario->update_mode != cfmpc::UpdateMode::LockStep)
+    die("scenario " + name + ": replay needs update_mode lock_step (one update per control period)");
+  const long updates = std::lround(scenario->duration / scenario->simulator.plant.control_period);
+  auto recording = std::make_shared<Recording>();
+  auto* b = benchmark::RegisterBenchmark(("BM_MpcUpdateScenario/" + name).c_str(), [=](benchmark::State& state) {
+    if (recording->updates.empty()) *recording = recordScenario(*scenario);
+    if (static_cast<long>(recording->updates.size()) != updates)
+      die("scenario " + name + ": recorded " + std::to_string(recording->updates.size()) + " updates, expected " +
+          std::to_string(updates));
+    replay(state, *recording, true);
+  });
+  b->Iterations(updates - 1);
+  statistics(b);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--scenario-dir=", 0) == 0) {
+      g_scenario_dir = arg.substr(15);
+    } else if (arg.rfind("--scenario-seconds=", 0) == 0) {
+      g_scenario_seconds = std::stod(arg.substr(19));
+    } else if (arg.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "unknown flag %s\n", arg.c_str());
+      return 2;
+    } else {
+      g_urdf_path = arg;
+    }
+  }
+  if (g_urdf_path.empty()) g_urdf_path = cfmpc::bench::defaultUrdfPath();
+  for (const char* name : {"obstacle", "hybrid"}) {
+    try {
+      registerScenario(name);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "BM_MpcUpdateScenario/%s not registered: %s\n", name, e.what());
+    }
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
