@@ -13,6 +13,7 @@ endif()
 option(CFMPC_BUILD_TESTS "Build the tests" ON)
 option(CFMPC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CFMPC_BUILD_EXAMPLES "Build the examples" ON)
+option(CFMPC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
 # CFMPC_SANITIZE: empty, or a -fsanitize= list such as "address,undefined" or "thread". It applies to
 # everything built here (library, tests, examples, benchmarks); timings of such a build mean nothing.
 set(CFMPC_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=<list>), e.g. address,undefined or thread")
@@ -28,19 +29,21 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)  # RealTimeRunner's MPC thread
 
 add_library(cfmpc
   src/model.cpp
   src/urdf.cpp
   src/scenario.cpp
   src/scenario_runner.cpp
+  src/real_time_runner.cpp
 )
 add_library(cfmpc::cfmpc ALIAS cfmpc)
 target_include_directories(cfmpc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cfmpc PUBLIC cxx_std_17)
-target_link_libraries(cfmpc PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} yaml-cpp)
+target_link_libraries(cfmpc PUBLIC Eigen3::Eigen Threads::Threads PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} yaml-cpp)
 target_compile_options(cfmpc PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 set_target_properties(cfmpc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
@@ -83,3 +86,5 @@ endif()
 if(CFMPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
+# Always: it builds the libFuzzer binaries with CFMPC_BUILD_FUZZERS and the replay tests with CFMPC_BUILD_TESTS.
+add_subdirectory(fuzz)

@@ -16,3 +16,6 @@ cfmpc_add_example(01_dynamics)
 
 cfmpc_add_example(02_mpc_loop)
 target_compile_definitions(cfmpc_example_02_mpc_loop PRIVATE CFMPC_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+
+cfmpc_add_example(03_real_time_runner)
+target_compile_definitions(cfmpc_example_03_real_time_runner PRIVATE CFMPC_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
