@@ -1,17 +1,35 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# cfmpc_add_test(NAME source... [LIBS lib...]): one GoogleTest binary, each TEST a ctest test.
+# cfmpc_add_test(NAME source... [LIBS lib...] [LABELS label...]): one GoogleTest binary, each TEST
+# a ctest test (carrying LABELS, if given).
 function(cfmpc_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE cfmpc::cfmpc GTest::gtest GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     CFMPC_MODEL_DIR="${PROJECT_SOURCE_DIR}/models"
     CFMPC_TEST_MODEL_DIR="${PROJECT_SOURCE_DIR}/tests/models")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(ARG_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
+
+# The allocation-counting tests (label "allocation") replace malloc and friends, or operator new,
+# in the test binary and forward to glibc's __libc_malloc. A sanitizer runtime intercepts the same
+# functions: memory from the replacements then reaches the sanitizer's free() ("attempting free on
+# address which was not malloc()-ed"), and the sanitizer's own allocations would be counted. So with
+# any sanitizer these tests are not built: they cannot measure anything there.
+set(CFMPC_CAN_COUNT_ALLOCATIONS ON)
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  set(CFMPC_CAN_COUNT_ALLOCATIONS OFF)  # the replacements need glibc's __libc_malloc
+elseif(CFMPC_SANITIZE OR CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  set(CFMPC_CAN_COUNT_ALLOCATIONS OFF)
+  message(STATUS "cfmpc: sanitizers on, so the allocation-counting tests (label allocation) are not built")
+endif()
 
 add_subdirectory(model)
 add_subdirectory(dynamics)

@@ -130,6 +130,8 @@ TEST(Controller, WithoutContactFeedbackTheOcpHasNoContacts) {
   EXPECT_EQ(controller.update(0.0, loop.x, std::vector<ContactFeedback>{f}).active_contacts, 0);
 }
 
+// Allocation counting needs malloc interposed, which a sanitizer build cannot do (tests/CMakeLists.txt).
+#ifndef CFMPC_TEST_NO_ALLOCATION_COUNTING
 TEST(CountAllocations, SeesHeapAllocations) {
   test::CountAllocations counter;
   auto v = std::make_unique<Eigen::VectorXd>(100);
@@ -168,6 +170,7 @@ TEST(Controller, UpdateAllocatesNothing) {
   }
   EXPECT_EQ(allocations, 0);
 }
+#endif  // CFMPC_TEST_NO_ALLOCATION_COUNTING
 
 }  // namespace
 }  // namespace cfmpc

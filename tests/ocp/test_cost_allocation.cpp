@@ -1,7 +1,7 @@
 // calc and calcDiff of every cost in cost_cases.hpp allocate nothing (they run ~6 times per MPC
-// update at 20 kHz). Every heap allocation in this binary goes through the malloc, calloc and
-// realloc below (glibc lets an executable interpose them; operator new and Eigen's aligned_malloc
-// call malloc), which count while a cost is being evaluated.
+// update at 20 kHz). Every heap allocation in this binary goes through malloc and its family,
+// interposed by tests/support/count_allocations.cpp (glibc lets an executable do so; operator new
+// and Eigen's aligned_malloc call malloc), which count while a cost is being evaluated.
 
 #include <gtest/gtest.h>
 
@@ -9,46 +9,12 @@
 #include <memory>
 
 #include "cost_cases.hpp"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-}
-
-namespace {
-// Plain globals, constant-initialized: valid before any constructor runs.
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-}
+#include "support/count_allocations.hpp"
 
 namespace cfmpc {
 namespace {
 
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-  long count() const { return g_allocations; }
-};
+using test::CountAllocations;
 
 TEST(CountAllocations, SeesMallocAndNew) {
   CountAllocations counter;

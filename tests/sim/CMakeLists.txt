@@ -4,6 +4,7 @@ cfmpc_add_test(test_sim_contact_feedback_channel test_contact_feedback_channel.c
 cfmpc_add_test(test_sim_simulator test_simulator.cpp)
 
 # Counts heap allocations by interposing malloc, which needs glibc and no sanitizer runtime.
-if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
-  cfmpc_add_test(test_sim_allocation test_sim_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp)
+if(CFMPC_CAN_COUNT_ALLOCATIONS)
+  cfmpc_add_test(test_sim_allocation test_sim_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp
+    LABELS allocation)
 endif()

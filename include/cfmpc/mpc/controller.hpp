@@ -6,8 +6,9 @@
 // gain K₀ and state x₀) is the command.
 //
 // Real time: everything is sized at construction; update() allocates nothing and throws nothing.
-// Faults (a non-finite state, a failed solve, unusable references) return a status and the safe
-// command: gravity compensation at the last finite configuration, clamped to the torque limits.
+// Faults (a non-finite or implausible state, a failed solve, unusable references) return a status
+// and the safe command: gravity compensation at the last accepted configuration, clamped to the
+// torque limits; the next update after one starts cold.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -29,14 +30,20 @@ struct ControllerSettings {
   double environment_stiffness = 3500.0;  // k_env [N/m] of every spring built from feedback (§IV-A.2)
   ContactFeedbackLimits feedback_limits;
   bool use_contact_feedback = true;      // false: the OCP ignores contacts (the paper's comparison)
+  // A finite x̃ that no arm can be in is a sensor or bus fault, not a state to solve from (its
+  // solution would become the next warm start): q more than `position_margin` [rad] outside the
+  // model's limits, or |v| above `velocity_factor` times the velocity limit, gives StateOutOfRange.
+  double position_margin = 0.5;
+  double velocity_factor = 3.0;
 };
 
 enum class ControllerStatus {
   Ok,                // solved; the command is u₀ of the solution
   FeedbackRejected,  // solved, but some feedback was rejected (see Command::feedback_status)
-  NonFiniteState,    // x̃ had NaN/Inf: safe command
+  NonFiniteState,    // x̃ had NaN/Inf (or the wrong size), or t was not finite: safe command
+  StateOutOfRange,   // x̃ finite but implausible (ControllerSettings::position_margin, velocity_factor): safe command
   InvalidReference,  // a reference was non-finite or not a rotation: safe command
-  SolverFailed,      // the solve ended without a usable iterate: safe command
+  SolverFailed,      // the solve ended without a usable iterate: safe command (stays last: status counts are sized by it)
 };
 
 inline const char* toString(ControllerStatus status) {
@@ -44,6 +51,7 @@ inline const char* toString(ControllerStatus status) {
     case ControllerStatus::Ok: return "ok";
     case ControllerStatus::FeedbackRejected: return "feedback rejected";
     case ControllerStatus::NonFiniteState: return "non-finite state";
+    case ControllerStatus::StateOutOfRange: return "state out of range";
     case ControllerStatus::InvalidReference: return "invalid reference";
     case ControllerStatus::SolverFailed: return "solver failed";
   }
@@ -66,7 +74,7 @@ struct Command {
   double solve_time = 0.0;        // [s] wall time of update()
   int active_contacts = 0;        // springs in the OCP
   int rejected_feedback = 0;
-  std::vector<ContactFeedbackStatus> feedback_status;  // n+1, per link (index 0 unused)
+  std::vector<ContactFeedbackStatus> feedback_status;  // n+1, per link; [0]: UnknownLink if some feedback named no link 1..n
 };
 
 class Controller {
@@ -90,6 +98,7 @@ class Controller {
 
  private:
   void safeCommand(ControllerStatus status);
+  bool plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_state) const;
   bool setReferences(double t);
   void ingestFeedback(Span<ContactFeedback> feedback);
   void prepareWarmStart(double t);
@@ -102,7 +111,7 @@ class Controller {
   Data data_;                          // kinematics at x̃ and gravity torques
   Command command_;
   std::vector<Eigen::VectorXd> xs_guess_, us_guess_;  // T+1 x 2n, T x n
-  Eigen::VectorXd last_finite_q_;      // n
+  Eigen::VectorXd last_accepted_q_;      // n
   Eigen::VectorXd state_error_;        // 2n, x − x₀ in the feedback policy
   std::vector<char> link_has_feedback_;  // n+1
   bool has_solution_ = false;
@@ -116,10 +125,16 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
       references_(std::move(references)),
       data_(model_ ? *model_ : throw std::invalid_argument("Controller: null model")),
       command_(model_->nv()),
-      last_finite_q_(Eigen::VectorXd::Zero(model_->nq())),
+      last_accepted_q_(Eigen::VectorXd::Zero(model_->nq())),
       state_error_(Eigen::VectorXd::Zero(2 * model_->nv())),
       link_has_feedback_(static_cast<size_t>(model_->nq()) + 1, 0) {
   if (!references_) throw std::invalid_argument("Controller: null reference trajectory");
+  if (!(settings_.position_margin >= 0.0))
+    throw std::invalid_argument("Controller: position_margin must be >= 0 rad (inf: no check), got " +
+                                std::to_string(settings_.position_margin));
+  if (!(settings_.velocity_factor > 0.0))
+    throw std::invalid_argument("Controller: velocity_factor must be > 0 (inf: no check), got " +
+                                std::to_string(settings_.velocity_factor));
   if (!(settings_.environment_stiffness > 0.0) || !std::isfinite(settings_.environment_stiffness))
     throw std::invalid_argument("Controller: environment stiffness k_env must be positive and finite, got " +
                                 std::to_string(settings_.environment_stiffness));
@@ -131,10 +146,10 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
 }
 
 inline void Controller::safeCommand(ControllerStatus status) {
-  gravityTorque(*model_, data_, last_finite_q_);
+  gravityTorque(*model_, data_, last_accepted_q_);
   command_.torque = data_.gravity_torque.cwiseMax(-model_->effortLimit()).cwiseMin(model_->effortLimit());
   command_.feedback_gain.setZero();
-  command_.state.head(model_->nq()) = last_finite_q_;
+  command_.state.head(model_->nq()) = last_accepted_q_;
   command_.state.tail(model_->nv()).setZero();
   command_.status = status;
   has_solution_ = false;  // the next good update starts cold
@@ -165,6 +180,8 @@ inline void Controller::ingestFeedback(Span<ContactFeedback> feedback) {
   for (const ContactFeedback& f : feedback) {
     ContactFeedbackStatus status = checkContactFeedback(*model_, data_, f, settings_.feedback_limits);
     if (status == ContactFeedbackStatus::UnknownLink) {
+      // No link to file it under: slot 0, unused otherwise, says that some feedback named none.
+      command_.feedback_status[0] = ContactFeedbackStatus::UnknownLink;
       ++command_.rejected_feedback;
       continue;
     }
@@ -223,6 +240,16 @@ inline void Controller::prepareWarmStart(double t) {
   }
 }
 
+inline bool Controller::plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_state) const {
+  const int n = model_->nq();
+  const auto q = measured_state.head(n).array();
+  const auto v = measured_state.tail(n).array();
+  // Infinite limits (continuous joints, no velocity limit) pass whatever the margin.
+  return (q >= model_->positionLower().array() - settings_.position_margin).all() &&
+         (q <= model_->positionUpper().array() + settings_.position_margin).all() &&
+         (v.abs() <= settings_.velocity_factor * model_->velocityLimit().array()).all();
+}
+
 inline const Command& Controller::update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state,
                                          Span<ContactFeedback> feedback) {
   const auto start = std::chrono::steady_clock::now();
@@ -233,11 +260,13 @@ inline const Command& Controller::update(double t, const Eigen::Ref<const Eigen:
     command_.solve_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return command_;
   };
-  if (measured_state.size() != 2 * n || !measured_state.allFinite() || !std::isfinite(t)) {
-    command_.iterations = 0;
+  // Zero until a solve runs, so that a fault returned before the solve does not report the last
+  // solve's iterations (solver_status and cost, which have no "not run" value, stay the last solve's).
+  command_.iterations = 0;
+  if (measured_state.size() != 2 * n || !measured_state.allFinite() || !std::isfinite(t))
     return finish(ControllerStatus::NonFiniteState);
-  }
-  last_finite_q_ = measured_state.head(n);
+  if (!plausible(measured_state)) return finish(ControllerStatus::StateOutOfRange);
+  last_accepted_q_ = measured_state.head(n);
   forwardKinematics(*model_, data_, measured_state.head(n));
   ingestFeedback(feedback);
   if (!setReferences(t)) return finish(ControllerStatus::InvalidReference);
