@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Debian 12 packages that cfmpc builds, tests and plots with. Run as root (or with sudo).
+# Debian 12 packages that cfmpc builds, tests and plots with (clang and its libFuzzer runtime for
+# scripts/run-fuzzers.sh). Run as root (or with sudo).
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 SUDO=""
@@ -11,4 +12,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libgtest-dev libbenchmark-dev \
   liborocos-kdl-dev libmujoco-dev libqhull-dev \
   libyaml-cpp-dev gnuplot-nox \
+  clang libclang-rt-14-dev \
   > /dev/null

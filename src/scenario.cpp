@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -20,7 +21,17 @@
 namespace cfmpc {
 namespace {
 
+// Bounds far beyond any experiment, so that a mistyped value fails here instead of making the runner
+// allocate gigabytes (a log row and a solve time per 1 ms period, a node per horizon step) or run
+// for days.
+constexpr double kMaxDuration = 3600.0;  // [s]
+constexpr int kMaxHorizon = 1000;
+constexpr int kMaxSolverIterations = 1000;
+constexpr int kMaxSubSteps = 1000;
+
 std::string describe(const YAML::Node& node) {
+  // An absent key of a const map is an invalid node, whose Type() would throw YAML::InvalidNode.
+  if (!node.IsDefined()) return "nothing";
   switch (node.Type()) {
     case YAML::NodeType::Undefined: return "nothing";
     case YAML::NodeType::Null: return "null";
@@ -102,6 +113,12 @@ class Field {
     if (!YAML::convert<long>::decode(node_, value) || value < -(1L << 30) || value > (1L << 30)) fail(expected);
     return static_cast<int>(value);
   }
+  int integerIn(int lowest, int highest) const {
+    const std::string expected = "an integer in " + std::to_string(lowest) + ".." + std::to_string(highest);
+    const int value = integer(expected);
+    if (value < lowest || value > highest) fail(expected);
+    return value;
+  }
   bool boolean() const {
     bool value;
     if (!node_.IsScalar() || !YAML::convert<bool>::decode(node_, value)) fail("true or false");
@@ -155,7 +172,9 @@ bool sequenceIndex(const YAML::Node& sequence, const std::string& part, size_t& 
     index = static_cast<size_t>(part[0] - 'x');
     return true;
   }
-  if (part.empty() || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+  // Ten digits and more name no list this file can hold, and could overflow std::stoul.
+  if (part.empty() || part.size() > 9 || !std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return false;
   index = std::stoul(part);
   return index < sequence.size();
 }
@@ -220,7 +239,11 @@ std::string stemOf(const std::string& path) {
   const size_t dot = name.find_last_of('.');
   return dot == std::string::npos ? name : name.substr(0, dot);
 }
-bool readable(const std::string& path) { return std::ifstream(path).good(); }
+// A regular file only: opening a FIFO would block, and a device could be read for ever.
+bool readable(const std::string& path) {
+  std::error_code error;
+  return std::filesystem::is_regular_file(path, error) && std::ifstream(path).good();
+}
 
 // A model path relative to the scenario file, else to the models directory.
 std::string resolveModel(const Field& field, const std::string& file) {
@@ -307,8 +330,7 @@ void readController(const Field& f, const Model& model, Scenario& s) {
                "feedback_limits"});
   ControllerSettings& c = s.controller;
   ContactOcpSettings& o = c.ocp;
-  o.horizon = f["horizon"].integer("an integer >= 1");
-  if (o.horizon < 1) f["horizon"].fail("an integer >= 1");
+  o.horizon = f["horizon"].integerIn(1, kMaxHorizon);
   o.time_step = f["time_step"].positive(" s");
   if (f.has("integrator"))
     o.integrator = f["integrator"].choice<EulerIntegrator>(
@@ -316,9 +338,11 @@ void readController(const Field& f, const Model& model, Scenario& s) {
   if (f.has("end_effector_frame")) {
     o.end_effector_frame = f["end_effector_frame"].text("a frame name");
     if (!model.hasFrame(o.end_effector_frame)) f["end_effector_frame"].fail("a frame of the model '" + model.name() + "'");
+  } else if (!model.hasFrame(o.end_effector_frame)) {
+    f.optional("end_effector_frame")
+        .fail("a frame of the model '" + model.name() + "' (the default '" + o.end_effector_frame + "' is not one)");
   }
-  c.solver.max_iterations = f["solver_iterations"].integer("an integer >= 1");
-  if (c.solver.max_iterations < 1) f["solver_iterations"].fail("an integer >= 1");
+  c.solver.max_iterations = f["solver_iterations"].integerIn(1, kMaxSolverIterations);
   c.environment_stiffness = f["environment_stiffness"].positive(" N/m");
   if (f.has("use_contact_feedback")) c.use_contact_feedback = f["use_contact_feedback"].boolean();
   if (f.has("feedback_policy")) s.feedback_policy = f["feedback_policy"].boolean();
@@ -510,6 +534,7 @@ Scenario convert(const Field& root, const std::string& file) {
   const Model model = loadUrdf(s.model_path);
   const int n = model.nq();
   s.duration = root["duration"].positive(" s");
+  if (s.duration > kMaxDuration) root["duration"].fail("a duration <= " + std::to_string(static_cast<int>(kMaxDuration)) + " s");
   s.initial_q = root["initial_q"].vector(n, " rad");
   for (int i = 0; i < n; ++i)
     if (s.initial_q(i) < model.positionLower()(i) || s.initial_q(i) > model.positionUpper()(i))
@@ -536,8 +561,7 @@ Scenario convert(const Field& root, const std::string& file) {
     const Field p = root["plant"];
     p.expectMap({"sub_steps", "joint_damping"});
     if (p.has("sub_steps")) {
-      s.simulator.plant.sub_steps = p["sub_steps"].integer("an integer >= 1");
-      if (s.simulator.plant.sub_steps < 1) p["sub_steps"].fail("an integer >= 1");
+      s.simulator.plant.sub_steps = p["sub_steps"].integerIn(1, kMaxSubSteps);
     }
     if (p.has("joint_damping")) {
       const Eigen::VectorXd d = p["joint_damping"].vector(n, " N m s/rad");
@@ -576,17 +600,7 @@ Scenario convert(const Field& root, const std::string& file) {
   return s;
 }
 
-}  // namespace
-
-Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw std::invalid_argument(path + ": cannot be read, expected a readable YAML scenario file");
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(path + ": is not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
-  }
+Scenario fromTree(YAML::Node root, const std::string& path, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) applyOverride(root, path, o);
   const std::string file = overrides.empty() ? path : path + " (with --set overrides)";
   try {
@@ -597,6 +611,35 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
     if (message.rfind(file, 0) == 0) throw;
     throw std::invalid_argument(file + ": " + message);
   }
+}
+
+[[noreturn]] void notYaml(const std::string& path, const YAML::Exception& e) {
+  throw std::invalid_argument(path + ": is not valid YAML (line " + std::to_string(e.mark.line + 1) + "): " + e.msg);
+}
+
+}  // namespace
+
+Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::invalid_argument(path + ": cannot be read, expected a readable YAML scenario file");
+  } catch (const YAML::Exception& e) {
+    notYaml(path, e);
+  }
+  return fromTree(root, path, overrides);
+}
+
+Scenario loadScenarioFromString(const std::string& yaml, const std::string& source_name,
+                                const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    notYaml(source_name, e);
+  }
+  return fromTree(root, source_name, overrides);
 }
 
 }  // namespace cfmpc

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -48,6 +49,27 @@ const char* jointTypeName(int type) {
   }
 }
 
+void addCollision(ModelBuilder& builder, int link, const urdf::Geometry& geometry, const Transform& placement,
+                  const std::string& link_name) {
+  switch (geometry.type) {
+    case urdf::Geometry::SPHERE:
+      builder.addCollisionShape(link, CollisionShape::sphere(static_cast<const urdf::Sphere&>(geometry).radius, placement));
+      break;
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(geometry);
+      builder.addCollisionShape(link, CollisionShape::cylinder(c.radius, c.length, placement));
+      break;
+    }
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(geometry);
+      builder.addCollisionShape(link, CollisionShape::box(Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z), placement));
+      break;
+    }
+    default:
+      builder.addNote("link '" + link_name + "': mesh collision geometry skipped (only sphere, cylinder, box)");
+  }
+}
+
 class ChainBuilder {
  public:
   ChainBuilder(const urdf::ModelInterface& urdf, std::string source) : urdf_(urdf), source_(std::move(source)) {}
@@ -65,6 +87,7 @@ class ChainBuilder {
   [[noreturn]] void fail(const std::string& what) const {
     throw std::invalid_argument("URDF " + source_ + ": " + what);
   }
+  void checkTree() const;
   Group collectGroup(const urdf::LinkConstSharedPtr& head) const;
   Inertia groupInertia(const Group& group, bool moving) const;
   Joint convertJoint(const urdf::Joint& joint, const Transform& parent_in_head) const;
@@ -72,6 +95,31 @@ class ChainBuilder {
   const urdf::ModelInterface& urdf_;
   std::string source_;
 };
+
+// urdfdom accepts a link that is the child of two joints, and a kinematic loop away from the root;
+// both would make the walks below repeat links (mass counted twice) or never end.
+void ChainBuilder::checkTree() const {
+  std::map<std::string, std::string> parent_joint;
+  for (const auto& [name, joint] : urdf_.joints_) {
+    const auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
+    if (!inserted)
+      fail("link '" + joint->child_link_name + "' is the child of two joints ('" + it->second + "' and '" + name +
+           "'); a URDF must be a tree");
+  }
+  // With one parent per link, a link not reached from the root lies on a loop.
+  std::set<std::string> reached;
+  std::vector<urdf::LinkConstSharedPtr> stack{urdf_.getRoot()};
+  while (!stack.empty()) {
+    const urdf::LinkConstSharedPtr link = stack.back();
+    stack.pop_back();
+    reached.insert(link->name);
+    for (const urdf::LinkSharedPtr& child : link->child_links) stack.push_back(child);
+  }
+  for (const auto& [name, link] : urdf_.links_)
+    if (!reached.count(name))
+      fail("link '" + name + "' is not connected to the root link '" + urdf_.getRoot()->name +
+           "' (it lies on a kinematic loop); a URDF must be a tree");
+}
 
 ChainBuilder::Group ChainBuilder::collectGroup(const urdf::LinkConstSharedPtr& head) const {
   Group group;
@@ -137,8 +185,11 @@ Joint ChainBuilder::convertJoint(const urdf::Joint& joint, const Transform& pare
         fail("joint '" + joint.name + "' <limit>: lower " + std::to_string(out.position_lower) + " > upper " +
              std::to_string(out.position_upper));
     }
-    if (joint.limits->velocity < 0.0 || joint.limits->effort < 0.0)
-      fail("joint '" + joint.name + "' <limit>: negative velocity or effort limit");
+    for (const auto& [attribute, value] : {std::pair<const char*, double>{"velocity", joint.limits->velocity},
+                                           std::pair<const char*, double>{"effort", joint.limits->effort}})
+      if (!(value >= 0.0))
+        fail("joint '" + joint.name + "' <limit>: " + attribute + " " + std::to_string(value) +
+             ", expected a number >= 0 (0: no limit)");
     if (joint.limits->velocity > 0.0) out.velocity_limit = joint.limits->velocity;
     if (joint.limits->effort > 0.0) out.effort_limit = joint.limits->effort;
   }
@@ -146,6 +197,7 @@ Joint ChainBuilder::convertJoint(const urdf::Joint& joint, const Transform& pare
 }
 
 Model ChainBuilder::build(const UrdfOptions& options) {
+  checkTree();
   urdf::LinkConstSharedPtr root = options.root_link.empty() ? urdf_.getRoot() : urdf_.getLink(options.root_link);
   if (!root) fail("unknown root link '" + options.root_link + "'");
   urdf::LinkConstSharedPtr tip;
@@ -205,23 +257,10 @@ Model ChainBuilder::build(const UrdfOptions& options) {
       for (const urdf::CollisionSharedPtr& col : member->collision_array) {
         if (!col || !col->geometry) continue;
         const Transform placement = in_head * toTransform(col->origin);
-        switch (col->geometry->type) {
-          case urdf::Geometry::SPHERE:
-            builder.addCollisionShape(link, CollisionShape::sphere(
-                                                std::static_pointer_cast<urdf::Sphere>(col->geometry)->radius, placement));
-            break;
-          case urdf::Geometry::CYLINDER: {
-            const auto c = std::static_pointer_cast<urdf::Cylinder>(col->geometry);
-            builder.addCollisionShape(link, CollisionShape::cylinder(c->radius, c->length, placement));
-            break;
-          }
-          case urdf::Geometry::BOX: {
-            const auto b = std::static_pointer_cast<urdf::Box>(col->geometry);
-            builder.addCollisionShape(link, CollisionShape::box(Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z), placement));
-            break;
-          }
-          default:
-            builder.addNote("link '" + member->name + "': mesh collision geometry skipped (only sphere, cylinder, box)");
+        try {
+          addCollision(builder, link, *col->geometry, placement, member->name);
+        } catch (const std::invalid_argument& e) {
+          fail("link '" + member->name + "' <collision>: " + e.what());
         }
       }
     }
@@ -247,26 +286,72 @@ std::mutex& consoleMutex() {
   return m;
 }
 
+// console_bridge keeps a pointer to the handler: it must be restored even if urdfdom throws.
+class ConsoleCapture {
+ public:
+  ConsoleCapture() : lock_(consoleMutex()) { console_bridge::useOutputHandler(&console_); }
+  ~ConsoleCapture() { console_bridge::restorePreviousOutputHandler(); }
+  ConsoleCapture(const ConsoleCapture&) = delete;
+  ConsoleCapture& operator=(const ConsoleCapture&) = delete;
+  const std::string& messages() const { return console_.messages; }
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+  CapturedConsole console_;
+};
+
+// Far above any robot description; a path naming something else (a device, a disk image) must not
+// be read for ever or into all memory.
+constexpr std::uintmax_t kMaxUrdfBytes = 64u << 20;
+
+// urdfdom's links own their children, so a kinematic loop in the file is a shared_ptr cycle that
+// would outlive the model (a leak per load); emptying the child lists frees it.
+class ChildLinkRelease {
+ public:
+  explicit ChildLinkRelease(urdf::ModelInterface& urdf) : urdf_(urdf) {}
+  ~ChildLinkRelease() {
+    for (auto& entry : urdf_.links_) entry.second->child_links.clear();
+  }
+  ChildLinkRelease(const ChildLinkRelease&) = delete;
+  ChildLinkRelease& operator=(const ChildLinkRelease&) = delete;
+
+ private:
+  urdf::ModelInterface& urdf_;
+};
+
 }  // namespace
 
 Model loadUrdfFromString(const std::string& xml, const UrdfOptions& options, const std::string& source_name) {
   urdf::ModelInterfaceSharedPtr urdf;
   std::string messages;
   {
-    std::lock_guard<std::mutex> lock(consoleMutex());
-    CapturedConsole console;
-    console_bridge::useOutputHandler(&console);
+    ConsoleCapture capture;
     urdf = urdf::parseURDF(xml);
-    console_bridge::restorePreviousOutputHandler();
-    messages = console.messages;
+    messages = capture.messages();
   }
   if (!urdf)
     throw std::invalid_argument("URDF " + source_name + ": malformed or invalid (urdfdom: " +
                                 (messages.empty() ? std::string("no details") : messages) + ")");
-  return ChainBuilder(*urdf, source_name).build(options);
+  const ChildLinkRelease release(*urdf);
+  try {
+    return ChainBuilder(*urdf, source_name).build(options);
+  } catch (const std::invalid_argument& e) {
+    // ModelBuilder's own checks do not know the file.
+    if (std::string(e.what()).rfind("URDF " + source_name + ": ", 0) == 0) throw;
+    throw std::invalid_argument("URDF " + source_name + ": " + e.what());
+  }
 }
 
 Model loadUrdf(const std::string& path, const UrdfOptions& options) {
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) throw std::invalid_argument("URDF " + path + ": file not found or not readable");
+  if (!std::filesystem::is_regular_file(status))
+    throw std::invalid_argument("URDF " + path + ": not a regular file, expected a URDF (XML) file");
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error || size > kMaxUrdfBytes)
+    throw std::invalid_argument("URDF " + path + ": larger than " + std::to_string(kMaxUrdfBytes >> 20) +
+                                " MiB, expected a URDF (XML) file");
   std::ifstream file(path);
   if (!file) throw std::invalid_argument("URDF " + path + ": file not found or not readable");
   std::stringstream text;

@@ -111,20 +111,27 @@ TEST_P(UrdfErrors, ThrowWithFileAndProblem) {
   const std::string xml = c.body[0] == '!' ? c.body.substr(1) : "<robot name=\"bad\">" + c.body + "</robot>";
   const std::string path = ::testing::TempDir() + "cfmpc_bad_" + c.name + ".urdf";
   std::ofstream(path) << xml;
-  const UrdfOptions options = c.name == "unknown_root" ? UrdfOptions{"nowhere", ""}
-                              : c.name == "unknown_tip" ? UrdfOptions{"", "nowhere"}
-                                                        : UrdfOptions{};
+  const UrdfOptions options = c.name == "unknown_root"           ? UrdfOptions{"nowhere", ""}
+                              : c.name == "unknown_tip"          ? UrdfOptions{"", "nowhere"}
+                              : c.name == "tip_not_below_root"   ? UrdfOptions{"a", "base"}
+                                                                 : UrdfOptions{};
   try {
     loadUrdf(path, options);
     FAIL() << "no exception for " << c.name;
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
+    RecordProperty("message", what);  // docs/notes/bad-input.md quotes it from --gtest_output=xml
     EXPECT_NE(what.find(path), std::string::npos) << what;
     EXPECT_NE(what.find(c.expected), std::string::npos) << "expected '" << c.expected << "' in: " << what;
   }
 }
 
 const std::string kTwoLinks = "<link name=\"base\"/>" + revolute("j1", "base", "a") + "<link name=\"a\">" + kInertial + "</link>";
+// A joint j1 from base to a with the given <limit> (and <axis>) attributes.
+std::string limitedJoint(const std::string& limit, const std::string& axis = "0 0 1") {
+  return "<link name=\"base\"/><joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"" +
+         axis + "\"/><limit " + limit + "/></joint><link name=\"a\">" + kInertial + "</link>";
+}
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, UrdfErrors,
@@ -159,7 +166,43 @@ INSTANTIATE_TEST_SUITE_P(
                     kInertial + "</link>",
                 "unsupported type 'planar'"},
         BadUrdf{"no_moving_joint", R"(<link name="base"/><joint name="w" type="fixed"><parent link="base"/><child link="a"/></joint><link name="a"/>)",
-                "no moving joint"}),
+                "no moving joint"},
+        BadUrdf{"empty_file", "!", "malformed"},
+        BadUrdf{"no_robot_element", "!<?xml version=\"1.0\"?><model name=\"x\"><link name=\"a\"/></model>", "malformed"},
+        BadUrdf{"tip_not_below_root", kTwoLinks, "tip link 'base' is not below root link 'a'"},
+        BadUrdf{"zero_mass",
+                "<link name=\"base\"/>" + revolute("j1", "base", "a") +
+                    R"(<link name="a"><inertial><mass value="0"/><inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>)",
+                "moving link 'a' has zero mass"},
+        BadUrdf{"inertia_without_mass",
+                "<link name=\"base\"/>" + revolute("j1", "base", "a") +
+                    R"(<link name="a"><inertial><mass value="0"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>)",
+                "rotational inertia without mass"},
+        BadUrdf{"negative_effort", limitedJoint(R"(lower="-1" upper="1" effort="-10" velocity="1")"),
+                "joint 'j1' <limit>: effort -10.000000, expected a number >= 0 (0: no limit)"},
+        BadUrdf{"negative_velocity", limitedJoint(R"(lower="-1" upper="1" effort="10" velocity="-1")"),
+                "joint 'j1' <limit>: velocity -1.000000, expected a number >= 0 (0: no limit)"},
+        BadUrdf{"lower_above_upper", limitedJoint(R"(lower="1" upper="-1" effort="10" velocity="1")"),
+                "joint 'j1' <limit>: lower 1.000000 > upper -1.000000"},
+        BadUrdf{"zero_axis", limitedJoint(R"(lower="-1" upper="1" effort="10" velocity="1")", "0 0 0"),
+                "joint 'j1' has a zero or non-finite axis"},
+        BadUrdf{"mimic_joint",
+                kTwoLinks +
+                    R"(<joint name="j2" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/><mimic joint="j1"/>)"
+                    R"(<limit lower="-1" upper="1" effort="10" velocity="1"/></joint><link name="b">)" + kInertial + "</link>",
+                "joint 'j2' mimics another joint"},
+        // It once came without the file (ModelBuilder's message).
+        BadUrdf{"collision_box_of_zero_size",
+                "<link name=\"base\"/>" + revolute("j1", "base", "a") + "<link name=\"a\">" + kInertial +
+                    R"(<collision><geometry><box size="0 0.2 0.3"/></geometry></collision></link>)",
+                "link 'a' <collision>: "},
+        BadUrdf{"link_with_two_parents",
+                kTwoLinks + "<link name=\"b\">" + kInertial + "</link>" + revolute("j2", "a", "b") + revolute("j3", "base", "b"),
+                "link 'b' is the child of two joints ('j2' and 'j3')"},
+        BadUrdf{"kinematic_loop",
+                kTwoLinks + "<link name=\"b\">" + kInertial + "</link><link name=\"c\">" + kInertial + "</link>" +
+                    revolute("j2", "b", "c") + revolute("j3", "c", "b"),
+                "link 'b' is not connected to the root link 'base' (it lies on a kinematic loop)"}),
     [](const ::testing::TestParamInfo<BadUrdf>& info) { return info.param.name; });
 
 TEST(UrdfErrorsMore, MissingFileIsNamed) {
@@ -167,7 +210,19 @@ TEST(UrdfErrorsMore, MissingFileIsNamed) {
     loadUrdf("/nonexistent/robot.urdf");
     FAIL();
   } catch (const std::invalid_argument& e) {
+    RecordProperty("message", e.what());
     EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf: file not found"), std::string::npos) << e.what();
+  }
+}
+
+TEST(UrdfErrorsMore, NotARegularFileIsNamed) {
+  const std::string directory = ::testing::TempDir();
+  try {
+    loadUrdf(directory);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    RecordProperty("message", e.what());
+    EXPECT_NE(std::string(e.what()).find(directory + ": not a regular file"), std::string::npos) << e.what();
   }
 }
 

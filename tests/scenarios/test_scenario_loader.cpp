@@ -96,6 +96,7 @@ TEST_P(ScenarioLoaderErrors, NameTheFileTheKeyAndTheExpectation) {
     FAIL() << "no error for " << c.name;
   } catch (const std::invalid_argument& e) {
     const std::string message = e.what();
+    RecordProperty("message", message);  // docs/notes/bad-input.md quotes it from --gtest_output=xml
     EXPECT_NE(message.find(path), std::string::npos) << message;
     EXPECT_NE(message.find(std::string("'") + c.key + "'"), std::string::npos) << message;
     EXPECT_NE(message.find(c.expected), std::string::npos) << message;
@@ -106,7 +107,25 @@ INSTANTIATE_TEST_SUITE_P(
     Table, ScenarioLoaderErrors,
     ::testing::Values(
         ErrorCase{"missing_key", "duration: 1.0\n", "", "duration", "is missing"},
-        ErrorCase{"wrong_type", "horizon: 5", "horizon: five", "controller.horizon", "expected an integer >= 1, got 'five'"},
+        ErrorCase{"wrong_type", "horizon: 5", "horizon: five", "controller.horizon", "expected an integer in 1..1000, got 'five'"},
+        ErrorCase{"horizon_above_bound", "horizon: 5", "horizon: 100000", "controller.horizon", "expected an integer in 1..1000"},
+        ErrorCase{"duration_above_bound", "duration: 1.0", "duration: 1.0e9", "duration", "expected a duration <= 3600"},
+        ErrorCase{"zero_duration", "duration: 1.0", "duration: 0", "duration", "expected a finite number > 0 s"},
+        ErrorCase{"infinite_duration", "duration: 1.0", "duration: .inf", "duration", "expected a finite number > 0 s"},
+        ErrorCase{"missing_model", "model: lwr4plus.urdf", "model: nowhere.urdf", "model", "expected a readable URDF file"},
+        ErrorCase{"model_is_a_device", "model: lwr4plus.urdf", "model: /dev/zero", "model", "expected a readable URDF file"},
+        ErrorCase{"initial_q_of_wrong_size", "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]", "initial_q: [0.0, 0.1]",
+                  "initial_q", "expected a list of 7 finite numbers rad"},
+        ErrorCase{"initial_q_outside_the_limits", "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]",
+                  "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 9.0]", "initial_q", "joint 7 is outside"},
+        ErrorCase{"negative_damping", "damping: 50.0", "damping: -1", "world.obstacles.0.material.damping",
+                  "expected a finite number >= 0 N s/m"},
+        ErrorCase{"negative_environment_stiffness", "environment_stiffness: 3500", "environment_stiffness: -3500",
+                  "controller.environment_stiffness", "expected a finite number > 0 N/m"},
+        ErrorCase{"zero_solver_iterations", "solver_iterations: 1", "solver_iterations: 0", "controller.solver_iterations",
+                  "expected an integer in 1..1000"},
+        ErrorCase{"not_a_map", "running: {position: 500.0, velocity: 0.5}", "running: [500.0]", "controller.running",
+                  "expected a map with keys position, orientation, velocity, state_limits"},
         ErrorCase{"negative_stiffness", "stiffness: 1.0e4", "stiffness: -100", "world.obstacles.0.material.stiffness",
                   "expected a finite number > 0 N/m"},
         ErrorCase{"too_stiff_for_the_sub_step", "stiffness: 1.0e4", "stiffness: 1.0e9", "world.obstacles.0.material",
@@ -127,6 +146,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "expected one of world, initial_end_effector"},
         ErrorCase{"unknown_frame", "horizon: 5", "horizon: 5\n  end_effector_frame: tool0", "controller.end_effector_frame",
                   "expected a frame of the model"},
+        // An absent key in the message (it once escaped as YAML::InvalidNode).
+        ErrorCase{"circle_axes_not_orthonormal", "- {kind: hold, start: 0.0, end: 1.0, position: [0.0, 0.0, 0.0]}",
+                  "- {kind: circle, start: 0.0, end: 1.0, center: [0.0, 0.0, 0.0], radius: 0.1, axis_u: [0.0, 0.0, 1.0]}",
+                  "reference.segments.0.axis_w", "expected axis_u and axis_w orthonormal, got nothing"},
         ErrorCase{"segment_key_of_another_kind", "position: [0.0, 0.0, 0.0]}", "position: [0.0, 0.0, 0.0], radius: 0.1}",
                   "reference.segments.0.radius", "no 'radius' in a segment of this kind"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
@@ -137,6 +160,7 @@ TEST(ScenarioLoader, OverrideErrorsNameTheKey) {
     try {
       loadScenario(path, {assignment});
     } catch (const std::invalid_argument& e) {
+      RecordProperty("--set " + assignment, e.what());
       return e.what();
     }
     return "no error";
@@ -149,20 +173,78 @@ TEST(ScenarioLoader, OverrideErrorsNameTheKey) {
   EXPECT_NE(message("world.obstacles.3.name=x").find("not an element of the list 'world.obstacles'"), std::string::npos);
   EXPECT_NE(message("duration.x=1").find("'duration' is a value"), std::string::npos);
   EXPECT_NE(message("duration").find("expected KEY=VALUE"), std::string::npos);
+  EXPECT_NE(message("=1").find("expected KEY=VALUE"), std::string::npos);
+  EXPECT_NE(message("duration=[1").find("the value '[1' is not YAML"), std::string::npos);
+  // An index too large for any list (it once escaped as std::out_of_range from std::stoul).
+  EXPECT_NE(message("world.obstacles.99999999999999999999.name=x").find("not an element of the list 'world.obstacles'"),
+            std::string::npos);
   // The converted override is checked like the file.
   const std::string bad = message("controller.time_step=-1");
   EXPECT_NE(bad.find("'controller.time_step'"), std::string::npos) << bad;
   EXPECT_NE(bad.find("with --set overrides"), std::string::npos) << bad;
 }
 
+// The controller's default end-effector frame is the LWR's; another model must name its own.
+TEST(ScenarioLoader, DefaultEndEffectorFrameMissingFromTheModel) {
+  std::string text = replaced(kValid, "model: lwr4plus.urdf", "model: " CFMPC_TEST_MODEL_DIR "/test_chain.urdf");
+  text = replaced(text, "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]", "initial_q: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+  const std::string path = writeFile("default_frame", text);
+  try {
+    loadScenario(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    RecordProperty("message", message);
+    EXPECT_NE(message.find(path + ": key 'controller.end_effector_frame': expected a frame of the model"), std::string::npos)
+        << message;
+    EXPECT_NE(message.find("the default 'lwr_flange' is not one"), std::string::npos) << message;
+  }
+}
+
+// A model that exists but is not a valid URDF: the URDF loader's message, under the scenario's name.
+TEST(ScenarioLoader, BadUrdfModelGivesTheUrdfMessage) {
+  const std::string urdf = ::testing::TempDir() + "/cfmpc_bad_model.urdf";
+  std::ofstream(urdf) << "<robot name=\"x\"><link name=\"a\"></robot";
+  const std::string path = writeFile("bad_model", replaced(kValid, "model: lwr4plus.urdf", "model: " + urdf));
+  try {
+    loadScenario(path);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    RecordProperty("message", message);
+    EXPECT_EQ(message.rfind(path + ": URDF " + urdf + ": malformed", 0), 0u) << message;
+  }
+}
+
+// The text of a file loads as the file does; its source name stands for the path in messages.
+TEST(ScenarioLoader, FromStringNamesTheSource) {
+  const Scenario s = loadScenarioFromString(kValid, CFMPC_SCENARIO_DIR "/inline.yaml");
+  EXPECT_EQ(s.name, "small");
+  EXPECT_EQ(s.controller.ocp.horizon, 5);
+  try {
+    loadScenarioFromString(replaced(kValid, "horizon: 5", "horizon: -5"), "inline.yaml");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("inline.yaml: key 'controller.horizon': expected an integer in 1..1000, got '-5'", 0), 0u)
+        << e.what();
+  }
+}
+
 TEST(ScenarioLoader, MissingFileAndBadYamlNameTheFile) {
-  EXPECT_THROW(loadScenario("/nonexistent/scenario.yaml"), std::invalid_argument);
+  try {
+    loadScenario("/nonexistent/scenario.yaml");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    RecordProperty("missing file", e.what());
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/scenario.yaml: cannot be read", 0), 0u) << e.what();
+  }
   const std::string path = writeFile("not_yaml", "controller: [unclosed\n");
   try {
     loadScenario(path);
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    RecordProperty("not YAML", e.what());
+    EXPECT_EQ(std::string(e.what()).rfind(path + ": is not valid YAML", 0), 0u) << e.what();
   }
 }
 

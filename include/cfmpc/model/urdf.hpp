@@ -4,11 +4,12 @@
 // merged into one link with their inertias summed, and their names become frames.
 //
 // Every defect throws std::invalid_argument whose message starts with the file and names the
-// element and the problem: missing file, malformed XML, unknown root/tip, a branch where a chain is
-// needed (a moving joint off the chain or past the tip, whose mass would be lost), a moving link
-// with no inertial, a negative mass or a non-physical inertia (not positive definite, or breaking
-// the triangle inequality), an unsupported joint type (floating, planar). urdfdom's own messages
-// are captured and quoted rather than printed.
+// element and the problem: missing file (or not a regular file, or over 64 MiB), malformed XML,
+// unknown root/tip, a link that is the child of two joints or lies on a kinematic loop, a branch
+// where a chain is needed (a moving joint off the chain or past the tip, whose mass would be lost),
+// a moving link with no inertial, a negative mass or a non-physical inertia (not positive definite,
+// or breaking the triangle inequality), an unsupported joint type (floating, planar). urdfdom's own
+// messages are captured and quoted rather than printed.
 
 #include <string>
 

@@ -11,9 +11,14 @@
 // applied to the YAML tree before it is converted, so they pass the same checks. Every component of
 // the path but the last must exist; the last may add a key to an existing map, which the schema
 // then accepts or rejects like any key of the file. A 3-vector's elements may be named x, y, z.
+//
+// Sizes are bounded so that no file can make a run allocate without limit or never end: duration
+// <= 3600 s, controller.horizon and controller.solver_iterations <= 1000, plant.sub_steps <= 1000;
+// `model` must name a regular file.
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -39,6 +44,11 @@ struct ScenarioHand {
   ContactMaterial material;
   std::vector<HandWaypoint> path;
   HandInterpolation interpolation = HandInterpolation::Smooth;
+  // Set programmatically (not from files): the path is relative to this point of the link, see
+  // HumanHand::setRelativeToLink.
+  bool relative_to_link = false;
+  Eigen::Vector3d point_in_link = Eigen::Vector3d::Zero();
+  double anchor_time = std::numeric_limits<double>::quiet_NaN();  // NaN: the first waypoint's time
 };
 
 // A time window over which tracking figures are taken (paper §IV-C gives one per phase).
@@ -76,6 +86,10 @@ struct Scenario {
 // Throws std::invalid_argument (file, dotted key, expectation) on any error in the file or an
 // override, and on an override that is not KEY=VALUE or whose path does not exist.
 Scenario loadScenario(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from the text of a file; `source_name` stands for its path in messages and as the
+// directory that a relative `model` is looked up in first.
+Scenario loadScenarioFromString(const std::string& yaml, const std::string& source_name,
+                                const std::vector<std::string>& overrides = {});
 
 inline const char* toString(UpdateMode mode) {
   return mode == UpdateMode::LockStep ? "lock_step" : "real_time";

@@ -1,0 +1,104 @@
+# Scenario 2 of the paper (§IV-C, Figs. 8-9): hybrid motion-force control under multiple contacts.
+# The end effector approaches a wall along +x and touches it (~3 s); the contact force along x is
+# regulated to 20 N while the end effector runs two laps of a circle in the yz-plane (12.5 s each);
+# during the second lap a human hand presses link 3 and the force barrier (15 N on links 1..6)
+# yields to it; at the end the force is regulated at a constant pose.
+#
+#   cfmpc_scenario examples/scenarios/hybrid.yaml [--no-contact-feedback]
+#
+# Figures (metrics.phases), taken every 1 ms control period of the window:
+#   position_rmse_cm  = 100 √(mean (e_y² + e_z²)), e = p_ee − p_des: the error in the yz-plane, the
+#                       motion-controlled directions (x is force-controlled);
+#   force_rmse_N      = √(mean (λ_x − λ_des,x)²), λ the TRUE force of the wall on link 7 (0 while not
+#                       touching), λ_des,x = −20 N;
+#   max_human_force_N = the largest true |λ| of the hand on link 3.
+# max_contact_force_N is the largest true |λ| on links 1..6 (the body; the end effector's regulated
+# 20 N contact on link 7 is not counted).
+#
+# Sign convention: contact feedback carries the force ON the robot. The wall, in front of the robot
+# at x = 0.595 m, pushes the end effector back along −x, so pressing with 20 N (the paper's 20 N at
+# the end effector) is λ_des = (−20, 0, 0) with A_d = diag(1, 0, 0).
+name: hybrid
+model: lwr4plus.urdf
+duration: 40.0
+initial_q: [0.0, -0.3, 0.0, 1.6, 0.0, 0.3, 0.0]   # flange at (0.5652, 0, 0.5643) m, its z axis along +x
+
+controller:
+  horizon: 5
+  time_step: 0.025
+  integrator: explicit          # eq. (10b); measured against semi_implicit in README.md
+  end_effector_frame: lwr_flange
+  solver_iterations: 1
+  environment_stiffness: 3500   # k_env [N/m] (§IV-A.2)
+  use_contact_feedback: true
+  update_mode: lock_step
+  running:  {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0}   # high c_p, lower c_r
+  terminal: {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0}
+  control_weight: 0.0005
+  control_reference: gravity
+  barrier:                      # eq. (16) on γ_set,1 = {1..6}
+    weight: 5.0
+    links: [1, 2, 3, 4, 5, 6]
+    maximum_force: 15.0
+    smoothing_scale: 0.9
+    form: continuously_differentiable
+    on_terminal: true
+  regulation:                   # eq. (15) on γ_set,2 = {7}
+    weight: 1.0
+    links: [7]
+    selection: [1.0, 0.0, 0.0]  # diag(A_d)
+    desired_force: [-20.0, 0.0, 0.0]   # λ_des [N] on the robot (see the sign convention above)
+    on_terminal: true
+
+reference:
+  origin: world
+  # orientation: the flange's at initial_q (the default)
+  segments:
+    - {kind: hold, start: 0.0, end: 0.5, position: [0.565232, 0.0, 0.564274]}
+    # To x = 0.597: the wall's surface plus the 2 mm that 20 N press into its 1e4 N/m, so that the
+    # position and the force costs agree once in contact.
+    - {kind: line, start: 0.5, end: 3.5, from: [0.565232, 0.0, 0.564274], to: [0.597, 0.0, 0.564274]}
+    - {kind: hold, start: 3.5, end: 5.9, position: [0.597, 0.0, 0.564274]}
+    # p = c + r (cos φ ŷ + sin φ ẑ), from φ = π/2: each lap starts and ends at the hold position.
+    - {kind: circle, start: 5.9, end: 18.4, center: [0.597, 0.0, 0.514274], radius: 0.05, phase: 1.5707963267948966, laps: 1}
+    - {kind: hold, start: 18.4, end: 19.4, position: [0.597, 0.0, 0.564274]}
+    - {kind: circle, start: 19.4, end: 31.9, center: [0.597, 0.0, 0.514274], radius: 0.05, phase: 1.5707963267948966, laps: 1}
+    - {kind: hold, start: 31.9, end: 40.0, position: [0.597, 0.0, 0.564274]}
+
+world:
+  obstacles:
+    # A wall with a stiff rubber face: 1e4 N/m, 80 N s/m (stiffer than k_env = 3500 N/m).
+    - name: wall
+      type: plane
+      point: [0.595, 0.0, 0.0]
+      normal: [-1.0, 0.0, 0.0]
+      material: {stiffness: 1.0e4, damping: 80.0}
+  hands:
+    # The operator's hand comes in from +y onto the middle of link 3, at (0.089, ·, 0.597) m, and
+    # would press 3 cm deep into a link that did not yield: 30 N on a 1000 N/m hand (soft tissue).
+    - link: 3
+      radius: 0.05
+      material: {stiffness: 1000.0, damping: 10.0}
+      interpolation: smooth
+      path:
+        - {time: 0.0, position: [0.089, 0.40, 0.597]}
+        - {time: 21.0, position: [0.089, 0.25, 0.597]}
+        - {time: 23.0, position: [0.089, 0.085, 0.597]}
+        - {time: 28.0, position: [0.089, 0.085, 0.597]}
+        - {time: 30.5, position: [0.089, 0.40, 0.597]}
+
+feedback:
+  mode: estimator               # MCP-EP: 2.2 kHz, 0.16 cm / 0.01 N with one contact; 0.6 kHz, 1.08 cm / 2 N with two
+  seed: 1
+
+plant:
+  sub_steps: 10
+
+metrics:
+  body_links: [1, 2, 3, 4, 5, 6]
+  phases:
+    - {name: circle, start: 5.9, end: 18.4, position_axes: [y, z], force_link: 7, force_axes: [x]}
+    - {name: circle_with_human, start: 19.4, end: 31.9, position_axes: [y, z], force_link: 7, force_axes: [x], human_link: 3}
+    - {name: constant_pose, start: 33.5, end: 40.0, position_axes: [y, z], force_link: 7, force_axes: [x]}
+
+log_every: 5

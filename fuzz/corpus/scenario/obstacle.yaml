@@ -1,0 +1,69 @@
+# Scenario 1 of the paper (§IV-B, Figs. 6-7): the end effector is sent, by linear interpolation, to a
+# target it cannot reach because an unknown box stands in front of the upper arm: reaching forward
+# leans link 3 onto the box (first contact at 5.1 s; paper 5.2 s), and the target is out of reach
+# with link 3 held there.
+# Motion cost: position and joint velocity only (c_r = 0). With contact feedback a force barrier at
+# λ_max = 15 N on all links keeps the contact gentle; with --no-contact-feedback the OCP knows nothing
+# of the contact and the force grows with the position error (paper: 14.74 N against 65.87 N).
+#
+#   cfmpc_scenario examples/scenarios/obstacle.yaml [--no-contact-feedback]
+#
+# Figures: max_contact_force_N is the largest true |λ| on metrics.body_links (all seven links).
+name: obstacle
+model: lwr4plus.urdf            # relative to this file, else to the models directory
+duration: 14.0                  # [s]
+initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]   # [rad]; flange at (0.588, 0, 0.533) m
+
+controller:
+  horizon: 5                    # T; 125 ms with Δt = 25 ms, the paper's choice (§IV-A.1)
+  time_step: 0.025              # Δt [s]
+  integrator: explicit          # eq. (10b); measured against semi_implicit in README.md
+  end_effector_frame: lwr_flange
+  solver_iterations: 1          # Box-FDDP iterations per 1 ms update (warm-started)
+  environment_stiffness: 3500   # k_env [N/m] of the controller's spring model (§IV-A.2)
+  use_contact_feedback: true
+  update_mode: lock_step
+  running:  {position: 500.0, velocity: 0.5, state_limits: 50.0}   # c_p, c_v; c_r = 0
+  terminal: {position: 500.0, velocity: 0.5, state_limits: 50.0}
+  control_weight: 0.0005        # c_u of c_u‖u − g(q)‖²
+  control_reference: gravity
+  barrier:                      # eq. (16) on γ_set = {1..7}
+    weight: 5.0
+    links: [1, 2, 3, 4, 5, 6, 7]
+    maximum_force: 15.0         # λ_max [N]
+    smoothing_scale: 0.9        # b: the C¹ form starts at b λ_max = 13.5 N
+    form: continuously_differentiable
+    on_terminal: true
+
+reference:
+  origin: world
+  segments:
+    - {kind: hold, start: 0.0, end: 1.0, position: [0.588254, 0.0, 0.532799]}
+    # 15 cm forward and up: reachable by the free arm, out of reach once link 3 rests on the box.
+    - {kind: line, start: 1.0, end: 9.0, from: [0.588254, 0.0, 0.532799], to: [0.74, 0.0, 0.60]}
+    - {kind: hold, start: 9.0, end: 14.0, position: [0.74, 0.0, 0.60]}
+
+world:
+  obstacles:
+    # A low box in front of the upper arm, its top (0.545 m) below the forearm and its base above the
+    # shoulder link, so that only link 3 meets it. Its true stiffness,
+    # 1e4 N/m with 50 N s/m, is that of a padded rigid object (a box with a foam or rubber cover):
+    # stiffer than the controller's k_env = 3500 N/m — the controller must not rely on knowing it —
+    # yet soft enough that the plant's 0.1 ms sub-step integrates it with margin (step_stability.hpp).
+    - name: box
+      type: box
+      center: [0.275, 0.0, 0.5225]
+      half_extents: [0.05, 0.15, 0.0225]
+      material: {stiffness: 1.0e4, damping: 50.0}
+
+feedback:
+  mode: estimator               # MCP-EP's published rates, latency and noise (the channel's defaults)
+  seed: 1
+
+plant:
+  sub_steps: 10                 # 0.1 ms
+
+metrics:
+  body_links: [1, 2, 3, 4, 5, 6, 7]
+
+log_every: 5

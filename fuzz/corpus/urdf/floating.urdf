@@ -1,0 +1,1 @@
+<robot name="f"><link name="base"/><joint name="free" type="floating"><parent link="base"/><child link="a"/></joint><link name="a"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>

@@ -1,0 +1,22 @@
+# Runs cfmpc_scenario on a copy of SCENARIO in which FROM is replaced by TO, and checks that it exits
+# with 1 (not a crash, not success) and prints "error: <the file>: " and EXPECTED on stderr.
+file(READ ${SCENARIO} text)
+string(FIND "${text}" "${FROM}" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "'${FROM}' is not in ${SCENARIO}")
+endif()
+string(REPLACE "${FROM}" "${TO}" text "${text}")
+file(MAKE_DIRECTORY ${OUT})
+set(bad ${OUT}/bad.yaml)
+file(WRITE ${bad} "${text}")
+execute_process(COMMAND ${RUNNER} ${bad} --no-plots --out ${OUT}/run
+                RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
+if(NOT result STREQUAL "1")
+  message(FATAL_ERROR "cfmpc_scenario exited with '${result}', expected 1:\n${output}\n${errors}")
+endif()
+string(FIND "${errors}" "error: ${bad}: " named)
+string(FIND "${errors}" "${EXPECTED}" said)
+if(named EQUAL -1 OR said EQUAL -1)
+  message(FATAL_ERROR "cfmpc_scenario's error does not name ${bad} and say '${EXPECTED}':\n${errors}")
+endif()
+message(STATUS "${errors}")
