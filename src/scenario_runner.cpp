@@ -143,8 +143,10 @@ ScenarioSummary runScenario(const Scenario& scenario, const RunOptions& options)
   auto references = std::make_shared<const PiecewiseTrajectory>(scenario.reference);
   Controller controller(model, scenario.controller, references);
   std::vector<HumanHand> hands;
-  for (const ScenarioHand& h : scenario.hands)
+  for (const ScenarioHand& h : scenario.hands) {
     hands.emplace_back(*model, h.link, h.radius, h.material, h.path, h.interpolation);
+    if (h.relative_to_link) hands.back().setRelativeToLink(h.point_in_link, h.anchor_time);
+  }
   Simulator simulator(*model, Environment(scenario.obstacles), hands, scenario.simulator);
   simulator.reset(scenario.initial_q, scenario.initial_v);
 

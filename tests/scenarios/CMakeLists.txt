@@ -15,3 +15,20 @@ add_test(NAME ScenarioBinary.ShortRunWritesItsFiles
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/scenarios/obstacle.yaml
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_short -P ${CMAKE_CURRENT_SOURCE_DIR}/run_binary_test.cmake)
 set_tests_properties(ScenarioBinary.ShortRunWritesItsFiles PROPERTIES TIMEOUT 120)
+# A bad file: exit code 1 and the loader's message (not a crash, not a run).
+add_test(NAME ScenarioBinary.BadFileExitsWithTheMessage
+         COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:cfmpc_scenario>
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/scenarios/obstacle.yaml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_bad_file
+                 "-DFROM=material: {stiffness: 1.0e4" "-DTO=material: {stiffness: -100"
+                 "-DEXPECTED=key 'world.obstacles.0.material.stiffness': expected a finite number > 0 N/m, got '-100'"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_file_test.cmake)
+
+# The soak (issue 7, item 7): hybrid.yaml with random human presses, a simulated minute here; the
+# full run is `cfmpc_soak --minutes 10 --seed 1` (docs/notes/soak.md).
+cfmpc_add_test(test_soak test_soak.cpp LABELS soak)
+target_compile_definitions(test_soak PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+add_executable(cfmpc_soak soak_main.cpp)
+target_link_libraries(cfmpc_soak PRIVATE cfmpc::cfmpc)
+target_include_directories(cfmpc_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cfmpc_soak PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+target_compile_options(cfmpc_soak PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

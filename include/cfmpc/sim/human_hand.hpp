@@ -13,11 +13,13 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "cfmpc/model/model.hpp"
+#include "cfmpc/spatial/transform.hpp"
 #include "cfmpc/sim/contact_material.hpp"
 
 namespace cfmpc {
@@ -52,23 +54,50 @@ class HumanHand {
     }
   }
 
+  // A hand that reaches for the link where it is, not where a script guessed it would be: the path's
+  // positions become offsets, in the link's frame, from `point_in_link`, and that frame is frozen in
+  // the world where the link is at `anchor_time` (Simulator calls anchor(); NaN: the first
+  // waypoint's time). Until then the hand is away and touches nothing.
+  void setRelativeToLink(const Eigen::Vector3d& point_in_link,
+                         double anchor_time = std::numeric_limits<double>::quiet_NaN()) {
+    if (!point_in_link.allFinite()) throw std::invalid_argument("human hand: anchor point on the link is not finite");
+    if (std::isinf(anchor_time)) throw std::invalid_argument("human hand: anchor time is infinite");
+    relative_ = true;
+    anchored_ = false;
+    point_in_link_ = point_in_link;
+    anchor_time_ = std::isnan(anchor_time) ? path_.front().time : anchor_time;
+  }
+  bool relativeToLink() const { return relative_; }
+  // True once the path is placed in the world (always for a world-fixed path).
+  bool placed() const { return !relative_ || anchored_; }
+  bool needsAnchor(double time) const { return relative_ && !anchored_ && time >= anchor_time_; }
+  void anchor(const Transform& link_placement) {
+    anchor_rotation_ = link_placement.rotation;
+    anchor_point_ = link_placement.act(point_in_link_);
+    anchored_ = true;
+  }
+  void clearAnchor() { anchored_ = false; }  // a reset simulator places the path again
+
   int link() const { return link_; }
   double radius() const { return radius_; }
   const ContactMaterial& material() const { return material_; }
   const std::vector<HandWaypoint>& path() const { return path_; }
 
+  // Meaningful once placed().
   Eigen::Vector3d position(double time) const {
     double s, unused;
     const size_t i = segment(time, s, unused);
-    if (i + 1 >= path_.size()) return path_[i].position;
-    return path_[i].position + s * (path_[i + 1].position - path_[i].position);
+    const Eigen::Vector3d p = i + 1 >= path_.size() ? path_[i].position
+                                                    : Eigen::Vector3d(path_[i].position + s * (path_[i + 1].position - path_[i].position));
+    return relative_ ? Eigen::Vector3d(anchor_point_ + anchor_rotation_ * p) : p;
   }
 
   Eigen::Vector3d velocity(double time) const {
     double s, ds_dt;
     const size_t i = segment(time, s, ds_dt);
     if (i + 1 >= path_.size()) return Eigen::Vector3d::Zero();
-    return ds_dt * (path_[i + 1].position - path_[i].position);
+    const Eigen::Vector3d v = ds_dt * (path_[i + 1].position - path_[i].position);
+    return relative_ ? Eigen::Vector3d(anchor_rotation_ * v) : v;
   }
 
  private:
@@ -99,6 +128,11 @@ class HumanHand {
   ContactMaterial material_;
   std::vector<HandWaypoint> path_;
   HandInterpolation interpolation_;
+  bool relative_ = false, anchored_ = false;
+  double anchor_time_ = 0.0;
+  Eigen::Vector3d point_in_link_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d anchor_point_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d anchor_rotation_ = Eigen::Matrix3d::Identity();
 };
 
 }  // namespace cfmpc

@@ -70,6 +70,7 @@ class Simulator final : private ExternalForces {
  private:
   PointForces evaluate(double time, const Data& kinematics) override;
   void publish();
+  void anchorHands(double time, const Data& kinematics);  // HumanHand::setRelativeToLink
 
   SimulatorSettings settings_;
   Plant plant_;
@@ -135,6 +136,8 @@ inline Simulator::Simulator(const Model& model, Environment environment, std::ve
 inline void Simulator::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
                              double time) {
   plant_.reset(q, v, time);
+  for (HumanHand& hand : hands_) hand.clearAnchor();
+  anchorHands(time, plant_.data());
   contacts_.evaluate(plant_.model(), plant_.data(), environment_, hands_, time, plant_.subStep());
   contacts_fresh_ = true;
   contacts_time_ = time;
@@ -144,7 +147,13 @@ inline void Simulator::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const E
   publish();
 }
 
+inline void Simulator::anchorHands(double time, const Data& kinematics) {
+  for (HumanHand& hand : hands_)
+    if (hand.needsAnchor(time)) hand.anchor(kinematics.link_placement[static_cast<size_t>(hand.link())]);
+}
+
 inline PointForces Simulator::evaluate(double time, const Data& kinematics) {
+  anchorHands(time, kinematics);
   if (!(contacts_fresh_ && time == contacts_time_))
     contacts_.evaluate(plant_.model(), kinematics, environment_, hands_, time, plant_.subStep());
   contacts_fresh_ = false;
@@ -154,6 +163,7 @@ inline PointForces Simulator::evaluate(double time, const Data& kinematics) {
 inline const SimulatorStep& Simulator::step(const Eigen::Ref<const Eigen::VectorXd>& command) {
   const PlantReport& report = plant_.step(command, this);
   result_.status = report.status;
+  anchorHands(plant_.time(), plant_.data());
   contacts_.evaluate(plant_.model(), plant_.data(), environment_, hands_, plant_.time(), plant_.subStep());
   contacts_fresh_ = true;
   contacts_time_ = plant_.time();

@@ -145,7 +145,7 @@ inline void TrueContacts::evaluate(const Model& model, const Data& kinematics, c
     }
     for (size_t h = 0; h < hands.size(); ++h) {
       const HumanHand& hand = hands[h];
-      if (hand.link() != k) continue;
+      if (hand.link() != k || !hand.placed()) continue;
       const Eigen::Vector3d center = hand.position(time);
       Penetration p;
       if (deepest([&](const CollisionShape& s, const Transform& w, Penetration& out) { return spherePenetration(center, hand.radius(), s, w, out); }, p))
