@@ -16,9 +16,10 @@ option(CFMPC_BUILD_EXAMPLES "Build the examples" ON)
 option(CFMPC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
 # CFMPC_SANITIZE: empty, or a -fsanitize= list such as "address,undefined" or "thread". It applies to
 # everything built here (library, tests, examples, benchmarks); timings of such a build mean nothing.
+# Debug information is the build type's choice (-g doubles an instrumented compile here).
 set(CFMPC_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=<list>), e.g. address,undefined or thread")
 if(CFMPC_SANITIZE)
-  add_compile_options(-fsanitize=${CFMPC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_compile_options(-fsanitize=${CFMPC_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${CFMPC_SANITIZE})
 endif()
 

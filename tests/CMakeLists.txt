@@ -40,3 +40,12 @@ add_subdirectory(solver)
 add_subdirectory(sim)
 add_subdirectory(mpc)
 add_subdirectory(scenarios)
+
+# scripts/test-sanitized.sh names the test binaries it runs under ASan+UBSan in
+# CFMPC_SANITIZED_TARGETS; one target depending on all of them lets make build them in parallel
+# (CMake's top-level Makefile builds several --target goals one after the other).
+set(CFMPC_SANITIZED_TARGETS "" CACHE STRING "Targets that cfmpc_sanitized_targets builds (scripts/test-sanitized.sh)")
+if(CFMPC_SANITIZED_TARGETS)
+  add_custom_target(cfmpc_sanitized_targets)
+  add_dependencies(cfmpc_sanitized_targets ${CFMPC_SANITIZED_TARGETS})
+endif()
