@@ -30,6 +30,11 @@ if(CFMPC_BUILD_FUZZERS)
     target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
+  # One target for all of them, so that make builds them in parallel (scripts/run-fuzzers.sh).
+  add_custom_target(cfmpc_fuzzers)
+  foreach(name IN LISTS cfmpc_fuzz_targets)
+    add_dependencies(cfmpc_fuzzers fuzz_${name})
+  endforeach()
 endif()
 
 if(CFMPC_BUILD_TESTS)

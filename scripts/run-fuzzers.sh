@@ -7,10 +7,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 build=build-fuzz
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# -O1 without -g, as scripts/test-sanitized.sh: instrumented Eigen code compiles slowly, and the
+# fuzzer needs coverage, not line numbers (rebuild with -g to debug a finding).
+CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1" \
   -DCFMPC_BUILD_FUZZERS=ON -DCFMPC_SANITIZE=address,undefined \
   -DCFMPC_BUILD_TESTS=OFF -DCFMPC_BUILD_BENCHMARKS=OFF -DCFMPC_BUILD_EXAMPLES=OFF > /dev/null
-cmake --build "$build" -j2 --target fuzz_urdf fuzz_scenario fuzz_contact_feedback
+cmake --build "$build" -j2 --target cfmpc_fuzzers
 
 status=0
 for target in urdf:urdf scenario:scenario contact_feedback:feedback; do
