@@ -31,6 +31,18 @@ elseif(CFMPC_SANITIZE OR CMAKE_CXX_FLAGS MATCHES "-fsanitize")
   message(STATUS "cfmpc: sanitizers on, so the allocation-counting tests (label allocation) are not built")
 endif()
 
+# cfmpc_add_counting_test(NAME source...): a test binary some of whose tests count allocations
+# through tests/support/count_allocations.cpp; where that cannot work they are compiled out
+# (CFMPC_TEST_NO_ALLOCATION_COUNTING) and the rest still runs.
+function(cfmpc_add_counting_test name)
+  if(CFMPC_CAN_COUNT_ALLOCATIONS)
+    cfmpc_add_test(${name} ${ARGN} ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp)
+  else()
+    cfmpc_add_test(${name} ${ARGN})
+    target_compile_definitions(${name} PRIVATE CFMPC_TEST_NO_ALLOCATION_COUNTING)
+  endif()
+endfunction()
+
 add_subdirectory(model)
 add_subdirectory(dynamics)
 add_subdirectory(install)

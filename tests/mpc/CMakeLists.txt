@@ -1,22 +1,12 @@
 # Two of these tests count allocations through tests/support/count_allocations.cpp (malloc
 # interposed); where that cannot work (sanitizers, see tests/CMakeLists.txt) they are compiled out.
-if(CFMPC_CAN_COUNT_ALLOCATIONS)
-  cfmpc_add_test(test_controller test_controller.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp)
-else()
-  cfmpc_add_test(test_controller test_controller.cpp)
-  target_compile_definitions(test_controller PRIVATE CFMPC_TEST_NO_ALLOCATION_COUNTING)
-endif()
+cfmpc_add_counting_test(test_controller test_controller.cpp)
 target_include_directories(test_controller PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
 
 # The real-time runner; scripts/test-tsan.sh runs it under ThreadSanitizer. Where allocations cannot
 # be counted (see tests/CMakeLists.txt) its allocation test is skipped; under a sanitizer, which slows
 # the solve many times over, its closed-loop tests allow older solutions.
-if(CFMPC_CAN_COUNT_ALLOCATIONS)
-  cfmpc_add_test(test_real_time_runner test_real_time_runner.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp)
-else()
-  cfmpc_add_test(test_real_time_runner test_real_time_runner.cpp)
-  target_compile_definitions(test_real_time_runner PRIVATE CFMPC_TEST_NO_ALLOCATION_COUNTING)
-endif()
+cfmpc_add_counting_test(test_real_time_runner test_real_time_runner.cpp)
 target_compile_definitions(test_real_time_runner PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 if(CFMPC_SANITIZE)
   target_compile_definitions(test_real_time_runner PRIVATE CFMPC_SANITIZED)

@@ -2,21 +2,11 @@
 // malloc counter of test_controller_real_time.cpp: this binary is compiled with
 // EIGEN_RUNTIME_NO_MALLOC, so every Eigen heap allocation checks set_is_malloc_allowed(). That check
 // is an eigen_assert, compiled out under NDEBUG (Release), so eigen_assert is redirected to a
-// counter before Eigen is included — assertions active in any build type, as in
-// tests/solver/eigen_no_malloc_test.cpp. It also turns on Eigen's size and index checks for every
+// counter before Eigen is included (support/eigen_assert_counter.hpp, shared with
+// tests/solver/eigen_no_malloc_test.cpp). It also turns on Eigen's size and index checks for every
 // update: a dimension mismatch anywhere in the controller, the OCP or the solver counts too.
 
-#include <atomic>
-
-namespace cfmpc_test {
-inline std::atomic<long> eigen_assertion_failures{0};
-inline void eigenAssertionFailed() { eigen_assertion_failures.fetch_add(1); }
-}  // namespace cfmpc_test
-
-#define eigen_assert(condition)                           \
-  do {                                                    \
-    if (!(condition)) cfmpc_test::eigenAssertionFailed(); \
-  } while (false)
+#include "support/eigen_assert_counter.hpp"  // first: it redefines eigen_assert
 
 #include <gtest/gtest.h>
 

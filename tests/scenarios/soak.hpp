@@ -79,6 +79,14 @@ struct SoakReport {
     for (const PressRecord& p : presses) m = std::max(m, p.max_force);
     return m;
   }
+  // Presses that started within the run, and how many of them reached their link (> 1 N).
+  int pressesScheduled() const {
+    return static_cast<int>(std::count_if(presses.begin(), presses.end(), [&](const PressRecord& p) { return p.start <= simulated; }));
+  }
+  int pressesReached() const {
+    return static_cast<int>(std::count_if(presses.begin(), presses.end(),
+                                          [&](const PressRecord& p) { return p.start <= simulated && p.max_force > 1.0; }));
+  }
   long rssGrowth() const { return rss.size() < 2 ? 0 : rss.back().second - rss.front().second; }
   long rssMaxGrowth() const {
     long m = 0;
@@ -249,18 +257,16 @@ inline std::vector<std::string> checkSoak(const SoakReport& r, double force_limi
   for (const auto& [status, count] : r.statuses)
     if (status != toString(ControllerStatus::Ok) && status != toString(ControllerStatus::FeedbackRejected))
       failures.push_back(std::to_string(count) + " updates with status " + status);
-  int pressed = 0, scheduled = 0;
   for (size_t p = 0; p < r.presses.size(); ++p) {
     const PressRecord& press = r.presses[p];
     if (press.start > r.simulated) continue;
-    ++scheduled;
-    if (press.max_force > 1.0) ++pressed;
     if (press.max_force > force_limit + force_tolerance)
       failures.push_back("press " + std::to_string(p) + " on link " + std::to_string(press.link) + " reached " +
                          std::to_string(press.max_force) + " N at " + std::to_string(press.max_force_time) + " s");
   }
-  if (2 * pressed < scheduled)
-    failures.push_back("only " + std::to_string(pressed) + " of " + std::to_string(scheduled) + " presses reached their link");
+  if (2 * r.pressesReached() < r.pressesScheduled())
+    failures.push_back("only " + std::to_string(r.pressesReached()) + " of " + std::to_string(r.pressesScheduled()) +
+                       " presses reached their link");
   if (r.rss.size() >= 2) {
     const double updates = (r.rss.back().first - r.rss.front().first) / 1e-3;
     const long bound = static_cast<long>(8.0 * updates) + rss_slack;
@@ -286,14 +292,8 @@ inline std::string toText(const SoakReport& r) {
   std::snprintf(line, sizeof line, "largest true force on links 1..6 not from a hand: %.2f N; on the body overall %.2f N (link %d)\n",
                 r.max_other_body_force, r.summary.max_contact_force_N, r.summary.max_contact_force_link);
   out += line;
-  int pressed = 0, scheduled = 0;
-  for (const PressRecord& press : r.presses)
-    if (press.start <= r.simulated) {
-      ++scheduled;
-      if (press.max_force > 1.0) ++pressed;
-    }
-  std::snprintf(line, sizeof line, "presses: %d, %d of them reached their link (> 1 N), largest %.2f N\n", scheduled, pressed,
-                r.maxPressForce());
+  std::snprintf(line, sizeof line, "presses: %d, %d of them reached their link (> 1 N), largest %.2f N\n",
+                r.pressesScheduled(), r.pressesReached(), r.maxPressForce());
   out += line;
   out += "press | link | start [s] | end [s] | max |lambda| [N] | at [s] | in contact [s]\n";
   for (size_t p = 0; p < r.presses.size(); ++p) {

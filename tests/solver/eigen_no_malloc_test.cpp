@@ -1,20 +1,10 @@
 // solve() allocates nothing, by Eigen's own account: this binary is compiled with
 // EIGEN_RUNTIME_NO_MALLOC, and every Eigen heap allocation checks set_is_malloc_allowed(). That
-// check is an eigen_assert, compiled out in Release builds, so eigen_assert is redirected here to a
-// counter before Eigen is included — which also turns on Eigen's size and index assertions for
+// check is an eigen_assert, compiled out in Release builds, so eigen_assert is redirected to a
+// counter (support/eigen_assert_counter.hpp) before Eigen is included — which also turns on Eigen's size and index assertions for
 // the whole solver run, a free debug-build check of its dimensions.
 
-#include <atomic>
-
-namespace cfmpc_test {
-inline std::atomic<long> eigen_assertion_failures{0};
-inline void eigenAssertionFailed() { eigen_assertion_failures.fetch_add(1); }
-}  // namespace cfmpc_test
-
-#define eigen_assert(condition)                        \
-  do {                                                 \
-    if (!(condition)) cfmpc_test::eigenAssertionFailed(); \
-  } while (false)
+#include "support/eigen_assert_counter.hpp"  // first: it redefines eigen_assert
 
 #include <gtest/gtest.h>
 
