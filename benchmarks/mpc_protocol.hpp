@@ -45,6 +45,8 @@ inline ControllerSettings protocolSettings(int iterations) {
   ControllerSettings s;
   s.ocp = benchmark_ocp::settings();
   s.solver.max_iterations = iterations;
+  // "warm-started from the previous solution with its first state replaced by the measured one"
+  s.warm_start = WarmStart::PreviousSolution;
   s.environment_stiffness = 3500.0;  // the benchmark springs' k_env
   // The benchmark's springs are bilateral and stay in place as the arm moves off them (|λ| passes
   // through 0 and the spring pulls). The default threshold, there against estimator noise, would drop

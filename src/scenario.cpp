@@ -294,12 +294,13 @@ Eigen::Matrix3d rotationFromRpy(const Eigen::Vector3d& rpy) {
 }
 
 MotionWeights readWeights(const Field& f) {
-  f.expectMap({"position", "orientation", "velocity", "state_limits"});
+  f.expectMap({"position", "orientation", "velocity", "state_limits", "posture"});
   MotionWeights w;
   if (f.has("position")) w.position = f["position"].nonNegative("");
   if (f.has("orientation")) w.orientation = f["orientation"].nonNegative("");
   if (f.has("velocity")) w.velocity = f["velocity"].nonNegative("");
   if (f.has("state_limits")) w.state_limits = f["state_limits"].nonNegative("");
+  if (f.has("posture")) w.posture = f["posture"].nonNegative("");
   return w;
 }
 
@@ -325,8 +326,8 @@ EstimatorFigures readEstimator(const Field& f, EstimatorFigures figures) {
 
 void readController(const Field& f, const Model& model, Scenario& s) {
   f.expectMap({"horizon", "time_step", "integrator", "end_effector_frame", "solver_iterations", "environment_stiffness",
-               "use_contact_feedback", "feedback_policy", "update_mode", "running", "terminal", "control_weight",
-               "control_reference", "position_limit_margin", "velocity_limit_margin", "barrier", "regulation",
+               "use_contact_feedback", "feedback_policy", "update_mode", "warm_start", "running", "terminal", "control_weight",
+               "control_reference", "position_limit_margin", "velocity_limit_margin", "posture_reference", "barrier", "regulation",
                "feedback_limits"});
   ControllerSettings& c = s.controller;
   ContactOcpSettings& o = c.ocp;
@@ -346,10 +347,15 @@ void readController(const Field& f, const Model& model, Scenario& s) {
   c.environment_stiffness = f["environment_stiffness"].positive(" N/m");
   if (f.has("use_contact_feedback")) c.use_contact_feedback = f["use_contact_feedback"].boolean();
   if (f.has("feedback_policy")) s.feedback_policy = f["feedback_policy"].boolean();
+  if (f.has("warm_start"))
+    c.warm_start = f["warm_start"].choice<WarmStart>(
+        {{"interpolated", WarmStart::Interpolated}, {"previous_solution", WarmStart::PreviousSolution}});
   if (f.has("update_mode"))
     s.update_mode = f["update_mode"].choice<UpdateMode>({{"lock_step", UpdateMode::LockStep}, {"real_time", UpdateMode::RealTime}});
   o.running = readWeights(f["running"]);
   o.terminal = readWeights(f["terminal"]);
+  // q_ref of the posture term: where the scenario starts unless given.
+  o.posture_reference = f.has("posture_reference") ? f["posture_reference"].vector(model.nq(), " rad") : s.initial_q;
   if (f.has("control_weight")) o.control_weight = f["control_weight"].nonNegative("");
   if (f.has("control_reference"))
     o.control_reference_is_gravity = f["control_reference"].choice<bool>({{"gravity", true}, {"zero", false}});

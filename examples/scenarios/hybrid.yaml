@@ -32,15 +32,22 @@ controller:
   environment_stiffness: 3500   # k_env [N/m] (§IV-A.2)
   use_contact_feedback: true
   update_mode: lock_step
-  running:  {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0}   # high c_p, lower c_r
-  terminal: {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0}
+  # High c_p, lower c_r. posture (c_q ‖q − q_ref‖², q_ref = initial_q; not in the paper) holds the
+  # arm's self-motion, which no other term does: without it the elbow yields to the hand by drifting
+  # away from it, and over the soak's 42 presses it walked to joints 2, 3 and 7's limits
+  # (docs/notes/soak.md).
+  running:  {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0, posture: 0.1}
+  terminal: {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0, posture: 0.1}
   control_weight: 0.0005
   control_reference: gravity
   barrier:                      # eq. (16) on γ_set,1 = {1..6}
     weight: 5.0
     links: [1, 2, 3, 4, 5, 6]
     maximum_force: 15.0
-    smoothing_scale: 0.9
+    # b: the C¹ form acts from b λ_max = 12 N. The barrier is a penalty and the fed-back force of a
+    # second contact is noisy (±2 N, 0.6 kHz): from 13.5 N (b = 0.9) presses reached 16.1 N in the
+    # soak, from 12 N none passed 14.8 N (docs/notes/soak.md).
+    smoothing_scale: 0.8
     form: continuously_differentiable
     on_terminal: true
   regulation:                   # eq. (15) on γ_set,2 = {7}

@@ -6,6 +6,7 @@
 
 #include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
+#include "mpc_protocol.hpp"
 #include "cfmpc/mpc/controller.hpp"
 #include "support/count_allocations.hpp"
 
@@ -171,6 +172,51 @@ TEST(Controller, UpdateAllocatesNothing) {
   EXPECT_EQ(allocations, 0);
 }
 #endif  // CFMPC_TEST_NO_ALLOCATION_COUNTING
+
+// The benchmark's MPC protocol (benchmarks/mpc_protocol.hpp) with both springs, warm-started as the
+// protocol says (the previous solution as it was) and as the scenarios do (moved forward by the
+// elapsed 1 ms). The barrier's curvature steps from 0 to 2c at b λ_max and the solution keeps some
+// nodes just below it, so a Gauss–Newton model built there sees no barrier and its full step can
+// land deep inside; the closer the guess, the rarer that is. Measured: previous solution, 242 of 299
+// updates take α = 1 and 54 cut it below 0.1, converged in 1.28 iterations on average; interpolated,
+// 135 and 127, converged in 2.04.
+struct ProtocolSteps {
+  int updates = 0, full_steps = 0, short_steps = 0;
+  double iterations = 0.0;
+};
+
+ProtocolSteps replayProtocol(int iterations, WarmStart warm_start) {
+  ControllerSettings settings = bench::protocolSettings(iterations);
+  settings.warm_start = warm_start;
+  const bench::Recording recording = bench::recordEpisode(CFMPC_MODEL_DIR "/lwr4plus.urdf", 2, settings);
+  Controller controller(recording.model, recording.settings, recording.references);
+  ProtocolSteps steps;
+  for (size_t k = 0; k < recording.updates.size(); ++k) {
+    const bench::RecordedUpdate& in = recording.updates[k];
+    const Command& command = controller.update(in.time, in.state, in.feedback);
+    EXPECT_EQ(command.torque, in.torque) << "update " << k << " does not replay the recording";
+    if (k == 0) continue;  // the cold start
+    const BoxFddpResult& result = controller.solver().result();
+    ++steps.updates;
+    steps.full_steps += result.step_length == 1.0;
+    steps.short_steps += result.step_length < 0.1;
+    steps.iterations += result.iterations;
+  }
+  steps.iterations /= steps.updates;
+  return steps;
+}
+
+TEST(Controller, TwoSpringBenchmarkWarmStartedFromThePreviousSolutionTakesFullSteps) {
+  const ProtocolSteps previous = replayProtocol(1, WarmStart::PreviousSolution);
+  const ProtocolSteps interpolated = replayProtocol(1, WarmStart::Interpolated);
+  EXPECT_GE(previous.full_steps, 3 * previous.updates / 4);
+  EXPECT_LE(interpolated.full_steps, previous.updates / 2) << "the interpolated guess got closer: revisit the default";
+  const ProtocolSteps converged = replayProtocol(10, WarmStart::PreviousSolution);
+  EXPECT_LE(converged.iterations, 1.4);
+  RecordProperty("full_steps_previous_solution", previous.full_steps);
+  RecordProperty("full_steps_interpolated", interpolated.full_steps);
+  RecordProperty("converged_iterations_previous_solution", std::to_string(converged.iterations));
+}
 
 }  // namespace
 }  // namespace cfmpc

@@ -30,6 +30,7 @@
 #include "cfmpc/ocp/costs/control_cost.hpp"
 #include "cfmpc/ocp/costs/frame_orientation_cost.hpp"
 #include "cfmpc/ocp/costs/frame_position_cost.hpp"
+#include "cfmpc/ocp/costs/joint_posture_cost.hpp"
 #include "cfmpc/ocp/costs/joint_velocity_cost.hpp"
 #include "cfmpc/ocp/costs/state_limit_cost.hpp"
 #include "cfmpc/ocp/node_state.hpp"
@@ -87,6 +88,13 @@ inline std::vector<CostCase> costCases() {
 
   cases.push_back({"joint_velocity", [](const Model& m) { return std::make_unique<JointVelocityCost>(m, 1.5); }, {}, {}, {},
                    true, true});
+  cases.push_back({"joint_posture",
+                   [](const Model& m) {
+                     Eigen::VectorXd q_ref(m.nq());
+                     for (int i = 0; i < m.nq(); ++i) q_ref(i) = 0.4 * std::cos(2.0 + i);
+                     return std::make_unique<JointPostureCost>(m, 0.6, q_ref);
+                   },
+                   {}, {}, {}, true, true});
 
   const auto position = [](const Model& m) { return std::make_unique<FramePositionCost>(m, 2.0); };
   cases.push_back({"frame_position", position,

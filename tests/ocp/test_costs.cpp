@@ -463,6 +463,11 @@ TEST(CostArguments, AreCheckedWithMessagesNamingTheValue) {
   const std::vector<int> all = {1, 2, 3, 4, 5, 6, 7};
   const auto F = ForceBarrierForm::Paper;
   expectInvalidArgument([&] { JointVelocityCost(model, -1.0); }, {"joint_velocity", "-1"});
+  expectInvalidArgument([&] { JointPostureCost(model, 1.0, Eigen::VectorXd::Zero(6)); },
+                        {"joint_posture", "reference posture q_ref", "expected size 7, got 6"});
+  expectInvalidArgument([&] { JointPostureCost(model, 1.0, Eigen::VectorXd::Constant(7, nan)); },
+                        {"joint_posture", "q_ref must be finite", "nan"});
+  expectInvalidArgument([&] { JointPostureCost(model, -0.5, Eigen::VectorXd::Zero(7)); }, {"joint_posture", "-0.5"});
   expectInvalidArgument([&] { FramePositionCost(model, 1.0, "no_such_frame"); }, {"frame_position(no_such_frame)", "no_such_frame", "lwr_flange"});
   expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, "tool0"); }, {"frame_orientation(tool0)", "tool0"});
   expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, kEndEffectorFrame, 2.0 * Eigen::Matrix3d::Identity()); },

@@ -69,13 +69,18 @@ TEST(ScenarioLoader, ReadsAValidFile) {
 }
 
 TEST(ScenarioLoader, OverridesChangeTheTreeBeforeConversion) {
-  const std::string path = writeFile("valid", kValid);
+  const std::string path = writeFile("valid_with_overrides", kValid);
   const Scenario s = loadScenario(path, {"world.obstacles.0.center.x=0.45", "controller.barrier.form=paper",
-                                         "controller.horizon=8", "controller.barrier.links=[3]"});
+                                         "controller.horizon=8", "controller.barrier.links=[3]",
+                                         "controller.warm_start=previous_solution",
+                                         "controller.running.posture=0.5"});
   EXPECT_DOUBLE_EQ(s.obstacles[0].center.x(), 0.45);
   EXPECT_EQ(s.controller.ocp.barrier.form, ForceBarrierForm::Paper);
   EXPECT_EQ(s.controller.ocp.horizon, 8);
   EXPECT_EQ(s.controller.ocp.barrier.links, std::vector<int>{3});
+  EXPECT_EQ(s.controller.warm_start, WarmStart::PreviousSolution);
+  EXPECT_DOUBLE_EQ(s.controller.ocp.running.posture, 0.5);
+  EXPECT_EQ(s.controller.ocp.posture_reference, s.initial_q);  // q_ref defaults to where the scenario starts
 }
 
 struct ErrorCase {
@@ -140,6 +145,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "is unknown: expected one of"},
         ErrorCase{"smoothing_scale_above_one", "smoothing_scale: 0.9", "smoothing_scale: 1.5", "controller.barrier.smoothing_scale",
                   "expected a number in (0, 1)"},
+        ErrorCase{"unknown_warm_start", "solver_iterations: 1", "solver_iterations: 1\n  warm_start: shifted",
+                  "controller.warm_start", "expected one of interpolated, previous_solution"},
         ErrorCase{"vector_of_wrong_size", "center: [0.3, 0.0, 0.5]", "center: [0.3, 0.0]", "world.obstacles.0.center",
                   "expected a list of 3 finite numbers"},
         ErrorCase{"unknown_choice", "origin: initial_end_effector", "origin: elsewhere", "reference.origin",
@@ -155,7 +162,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
 TEST(ScenarioLoader, OverrideErrorsNameTheKey) {
-  const std::string path = writeFile("valid", kValid);
+  const std::string path = writeFile("valid_for_bad_overrides", kValid);
   const auto message = [&](const std::string& assignment) -> std::string {
     try {
       loadScenario(path, {assignment});

@@ -21,7 +21,7 @@ TEST(Soak, HybridWithRandomPressesForAMinute) {
   std::cout << toText(report);
   EXPECT_NEAR(report.simulated, options.duration, 1e-6);
   EXPECT_GE(report.presses.size(), 2u);
-  // 15 N is the barrier's λ_max on links 1..6 (hybrid.yaml); its C¹ form starts at 13.5 N and is a
+  // 15 N is the barrier's λ_max on links 1..6 (hybrid.yaml); its C¹ form starts at 12 N and is a
   // penalty, not a constraint, so 1 N above it is allowed (docs/notes/soak.md has the figures).
   for (const std::string& failure : checkSoak(report, 15.0, 1.0, 256 * 1024)) ADD_FAILURE() << failure;
 }

@@ -2,7 +2,7 @@
 // The contact-feedback MPC (paper Fig. 5, §III): at every update, the measured state x̃ and the
 // contact feedback {(link, r̃, λ̃)} become the OCP's initial state and spring contacts (θ_i = h(r̃_i,
 // λ̃_i), eqs. 6–9); the references are laid over the horizon; Box-FDDP, warm-started from the last
-// solution moved forward by the elapsed time, solves it; the first control u₀ (with its feedback
+// solution (ControllerSettings::warm_start), solves it; the first control u₀ (with its feedback
 // gain K₀ and state x₀) is the command.
 //
 // Real time: everything is sized at construction; update() allocates nothing and throws nothing.
@@ -24,12 +24,23 @@
 
 namespace cfmpc {
 
+// How the last solution becomes the next update's guess (its first state is always x̃).
+enum class WarmStart {
+  // Moved forward by the time elapsed since it was computed, as a fraction of a node, by linear
+  // interpolation between nodes: the scenarios' choice (README.md, "Concepts").
+  Interpolated,
+  // As it was: the MPC protocol of ../shared/reference/benchmark-ocp.md, on which it is also the
+  // closer guess (first stopping criterion 4 to 60 times smaller, benchmarks/README.md).
+  PreviousSolution,
+};
+
 struct ControllerSettings {
   ContactOcpSettings ocp;
   BoxFddpSettings solver;                // max_iterations is the per-update budget
   double environment_stiffness = 3500.0;  // k_env [N/m] of every spring built from feedback (§IV-A.2)
   ContactFeedbackLimits feedback_limits;
   bool use_contact_feedback = true;      // false: the OCP ignores contacts (the paper's comparison)
+  WarmStart warm_start = WarmStart::Interpolated;
   // A finite x̃ that no arm can be in is a sensor or bus fault, not a state to solve from (its
   // solution would become the next warm start): q more than `position_margin` [rad] outside the
   // model's limits, or |v| above `velocity_factor` times the velocity limit, gives StateOutOfRange.
@@ -219,9 +230,11 @@ inline void Controller::prepareWarmStart(double t) {
       us_guess_[static_cast<size_t>(k)] = data_.gravity_torque.cwiseMax(-model_->effortLimit()).cwiseMin(model_->effortLimit());
     return;
   }
-  // Warm start: the last solution moved forward by the time elapsed since it was computed, as a
-  // fraction of a node (1 ms of 25 ms between updates), by linear interpolation between nodes.
-  const double fraction = std::clamp((t - last_update_time_) / ocp_->settings().time_step, 0.0, 1.0);
+  // Interpolated: moved forward by the elapsed time as a fraction of a node (1 ms of 25 ms between
+  // updates); PreviousSolution: fraction 0.
+  const double fraction = settings_.warm_start == WarmStart::PreviousSolution
+                              ? 0.0
+                              : std::clamp((t - last_update_time_) / ocp_->settings().time_step, 0.0, 1.0);
   const auto& xs = solver_->xs();
   const auto& us = solver_->us();
   for (int k = 1; k <= T; ++k) {

@@ -14,6 +14,7 @@
 #include "cfmpc/ocp/costs/control_cost.hpp"
 #include "cfmpc/ocp/costs/frame_orientation_cost.hpp"
 #include "cfmpc/ocp/costs/frame_position_cost.hpp"
+#include "cfmpc/ocp/costs/joint_posture_cost.hpp"
 #include "cfmpc/ocp/costs/joint_velocity_cost.hpp"
 #include "cfmpc/ocp/costs/state_limit_cost.hpp"
 #include "cfmpc/ocp/shooting_problem.hpp"
@@ -26,6 +27,7 @@ struct MotionWeights {
   double orientation = 0.0;  // c_r, end-effector orientation (SO(3) log)
   double velocity = 0.0;     // c_v, joint velocity
   double state_limits = 0.0;  // steep quadratic outside the joint and velocity limits
+  double posture = 0.0;       // c_q, ‖q − q_ref‖²: not in the paper (joint_posture_cost.hpp)
 };
 
 struct ContactForceBarrierSettings {
@@ -56,6 +58,7 @@ struct ContactOcpSettings {
   bool control_reference_is_gravity = true;  // u₀ = g(q); else u₀ = 0
   double position_limit_margin = 0.0;  // [rad] inside the URDF limits
   double velocity_limit_margin = 0.0;  // fraction of the velocity limits
+  Eigen::VectorXd posture_reference;   // q_ref [rad] of the posture term; nq entries if it is weighted
   ContactForceBarrierSettings barrier;
   ContactForceRegulationSettings regulation;
 };
@@ -65,6 +68,7 @@ struct NodeCosts {
   std::shared_ptr<FramePositionCost> position;
   std::shared_ptr<FrameOrientationCost> orientation;
   std::shared_ptr<JointVelocityCost> velocity;
+  std::shared_ptr<JointPostureCost> posture;
   std::shared_ptr<ControlCost> control;
   std::shared_ptr<StateLimitCost> state_limits;
   std::shared_ptr<ContactForceBarrierCost> barrier;
@@ -131,6 +135,8 @@ inline void ContactOcp::addCosts(ContactDynamicsAction& node, NodeCosts& costs, 
   if (weights.orientation > 0.0)
     node.addCost(costs.orientation = std::make_shared<FrameOrientationCost>(m, weights.orientation, frame));
   if (weights.velocity > 0.0) node.addCost(costs.velocity = std::make_shared<JointVelocityCost>(m, weights.velocity));
+  if (weights.posture > 0.0)
+    node.addCost(costs.posture = std::make_shared<JointPostureCost>(m, weights.posture, settings_.posture_reference));
   if (weights.state_limits > 0.0)
     node.addCost(costs.state_limits = std::make_shared<StateLimitCost>(StateLimitCost::fromModelLimits(
                      m, weights.state_limits, settings_.position_limit_margin, settings_.velocity_limit_margin)));
