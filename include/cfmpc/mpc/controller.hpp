@@ -231,26 +231,22 @@ inline void Controller::prepareWarmStart(double t) {
     return;
   }
   // Interpolated: moved forward by the elapsed time as a fraction of a node (1 ms of 25 ms between
-  // updates); PreviousSolution: fraction 0.
+  // updates); PreviousSolution, or no time elapsed: copied as it is. The last node has no successor
+  // and keeps its value.
   const double fraction = settings_.warm_start == WarmStart::PreviousSolution
                               ? 0.0
                               : std::clamp((t - last_update_time_) / ocp_->settings().time_step, 0.0, 1.0);
-  const auto& xs = solver_->xs();
-  const auto& us = solver_->us();
-  for (int k = 1; k <= T; ++k) {
-    const auto K = static_cast<size_t>(k);
-    if (k < T)
-      xs_guess_[K] = (1.0 - fraction) * xs[K] + fraction * xs[K + 1];
-    else
-      xs_guess_[K] = xs[K];
-  }
-  for (int k = 0; k < T; ++k) {
-    const auto K = static_cast<size_t>(k);
-    if (k + 1 < T)
-      us_guess_[K] = (1.0 - fraction) * us[K] + fraction * us[K + 1];
-    else
-      us_guess_[K] = us[K];
-  }
+  const auto moveForward = [fraction](const std::vector<Eigen::VectorXd>& from, std::vector<Eigen::VectorXd>& to,
+                                      size_t first) {
+    for (size_t K = first; K < from.size(); ++K) {
+      if (fraction > 0.0 && K + 1 < from.size())
+        to[K] = (1.0 - fraction) * from[K] + fraction * from[K + 1];
+      else
+        to[K] = from[K];
+    }
+  };
+  moveForward(solver_->xs(), xs_guess_, 1);  // xs_guess_[0] is x̃
+  moveForward(solver_->us(), us_guess_, 0);
 }
 
 inline bool Controller::plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_state) const {
