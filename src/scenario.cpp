@@ -326,9 +326,9 @@ EstimatorFigures readEstimator(const Field& f, EstimatorFigures figures) {
 
 void readController(const Field& f, const Model& model, Scenario& s) {
   f.expectMap({"horizon", "time_step", "integrator", "end_effector_frame", "solver_iterations", "environment_stiffness",
-               "use_contact_feedback", "feedback_policy", "update_mode", "warm_start", "running", "terminal", "control_weight",
-               "control_reference", "position_limit_margin", "velocity_limit_margin", "posture_reference", "barrier", "regulation",
-               "feedback_limits"});
+               "use_contact_feedback", "force_direction_time_constant", "feedback_policy", "update_mode", "warm_start",
+               "running", "terminal", "control_weight", "control_reference", "position_limit_margin",
+               "velocity_limit_margin", "posture_reference", "barrier", "regulation", "feedback_limits"});
   ControllerSettings& c = s.controller;
   ContactOcpSettings& o = c.ocp;
   o.horizon = f["horizon"].integerIn(1, kMaxHorizon);
@@ -346,6 +346,8 @@ void readController(const Field& f, const Model& model, Scenario& s) {
   c.solver.max_iterations = f["solver_iterations"].integerIn(1, kMaxSolverIterations);
   c.environment_stiffness = f["environment_stiffness"].positive(" N/m");
   if (f.has("use_contact_feedback")) c.use_contact_feedback = f["use_contact_feedback"].boolean();
+  if (f.has("force_direction_time_constant"))
+    c.force_direction_time_constant = f["force_direction_time_constant"].nonNegative(" s");
   if (f.has("feedback_policy")) s.feedback_policy = f["feedback_policy"].boolean();
   if (f.has("warm_start"))
     c.warm_start = f["warm_start"].choice<WarmStart>(

@@ -31,6 +31,12 @@ controller:
   solver_iterations: 1
   environment_stiffness: 3500   # k_env [N/m] (§IV-A.2)
   use_contact_feedback: true
+  # A 20 ms low-pass on each fed-back force's direction (not in the paper; the magnitude and the point
+  # pass as measured): the two-contact estimate's 2 N noise tilts the flange's 20 N by ~3° per
+  # estimate, a torque jitter about the flange axis that swung joint 7 (1.4e-4 kg m²) at 1.5 rad/s
+  # RMS, peaks 7.4 rad/s, in the hand phase, and past 3x its velocity limit in the soak. With it:
+  # 1.0 rad/s RMS, peaks 3.6 (docs/notes/soak.md).
+  force_direction_time_constant: 0.02
   update_mode: lock_step
   # High c_p, lower c_r. posture (c_q ‖q − q_ref‖², q_ref = initial_q; not in the paper) holds the
   # arm's self-motion, which no other term does: without it the elbow yields to the hand by drifting

@@ -121,6 +121,84 @@ TEST(Controller, FeedbackBecomesSpringsAndBadFeedbackIsRejected) {
   EXPECT_EQ(loop.controller->update(5e-3, loop.x, {}).active_contacts, 0);
 }
 
+// The force-direction filter (ControllerSettings::force_direction_time_constant): the spring's
+// normal is m/‖m‖ for the low-passed unit vector m ← m + α (λ̃/|λ̃| − m), α = 1 − e^(−Δt/τ_f); its
+// magnitude and its point are the feedback's own; a contact that (re)appears starts from its
+// measurement.
+TEST(Controller, ForceDirectionFilterLowPassesTheSpringNormalOnly) {
+  Loop loop;
+  const double tau = 0.02, k_env = loop.settings.environment_stiffness;
+  loop.settings.force_direction_time_constant = tau;
+  Controller controller(loop.model, loop.settings, hold(loop.target));
+  Data d(*loop.model);
+  forwardKinematics(*loop.model, d, loop.x.head(7));
+  const Eigen::Vector3d local_a(0.065, 0.0, 0.1), local_b(0.0, 0.065, 0.12);
+  const Eigen::Vector3d point_a = pointPosition(d, 3, local_a), point_b = pointPosition(d, 3, local_b);
+  const auto spring = [&] { return controller.ocp().contacts().onLink(3); };
+  const auto normal = [](const SpringContact& s) -> Eigen::Vector3d { return s.frame_rotation.col(2); };
+
+  // First feedback: the spring is the paper's, built from it unfiltered.
+  const ContactFeedback first{3, point_a, Eigen::Vector3d(-8.0, 0.0, 0.0)};
+  controller.update(0.0, loop.x, std::vector<ContactFeedback>{first});
+  EXPECT_TRUE(normal(spring()).isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+
+  // 1 ms later the force has turned by 90° to 10 N along −y and the point has moved.
+  const ContactFeedback turned{3, point_b, Eigen::Vector3d(0.0, -10.0, 0.0)};
+  controller.update(1e-3, loop.x, std::vector<ContactFeedback>{turned});
+  const double alpha = 1.0 - std::exp(-1e-3 / tau);
+  const Eigen::Vector3d expected = (Eigen::Vector3d(-1, 0, 0) + alpha * (Eigen::Vector3d(0, -1, 0) - Eigen::Vector3d(-1, 0, 0))).normalized();
+  const SpringContact s = spring();
+  EXPECT_TRUE(normal(s).isApprox(expected, 1e-12)) << normal(s).transpose();
+  EXPECT_TRUE(s.stiffness.isApprox(k_env * expected * expected.transpose(), 1e-12));
+  EXPECT_TRUE(s.point_in_link.isApprox(local_b, 1e-12));                                   // the point as measured
+  EXPECT_TRUE(s.environment_point.isApprox(point_b + expected * (10.0 / k_env), 1e-12));  // |λ̃| as measured
+  EXPECT_NEAR(s.force(point_b).norm(), 10.0, 1e-9);
+
+  // Held for 0.2 s = 10 τ_f: m = d_new + e^(−10) (d_old − d_new), 6.4e-5 from the new direction.
+  for (int i = 2; i <= 201; ++i) controller.update(1e-3 * i, loop.x, std::vector<ContactFeedback>{turned});
+  EXPECT_LT((normal(spring()) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-4);
+  EXPECT_GT((normal(spring()) - Eigen::Vector3d(0, -1, 0)).norm(), 1e-6);  // a low-pass, not a switch
+
+  // The contact vanishes for one update; when it comes back it starts from its measurement.
+  controller.update(0.202, loop.x, {});
+  EXPECT_FALSE(controller.ocp().contacts().isActive(3));
+  controller.update(0.203, loop.x, std::vector<ContactFeedback>{first});
+  EXPECT_TRUE(normal(spring()).isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+
+  // The same update held twice at one time (Δt = 0) leaves the filter where it was. A reversal
+  // (180°) shrinks m along its line; once ‖m‖ < ½ (after τ_f ln(4/3), 6 updates) the filter restarts
+  // from the measurement instead of averaging to nothing.
+  controller.update(0.203, loop.x, std::vector<ContactFeedback>{first});
+  EXPECT_TRUE(normal(spring()).isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12));
+  const ContactFeedback reversed{3, point_a, Eigen::Vector3d(8.0, 0.0, 0.0)};
+  for (int i = 0; i < 5; ++i) {
+    controller.update(0.204 + 1e-3 * i, loop.x, std::vector<ContactFeedback>{reversed});
+    EXPECT_TRUE(normal(spring()).isApprox(Eigen::Vector3d(-1, 0, 0), 1e-12)) << "update " << i;
+  }
+  controller.update(0.209, loop.x, std::vector<ContactFeedback>{reversed});
+  EXPECT_TRUE(normal(spring()).isApprox(Eigen::Vector3d(1, 0, 0), 1e-12));
+
+  // τ_f = 0 is the paper: every estimate as it comes.
+  loop.settings.force_direction_time_constant = 0.0;
+  Controller paper(loop.model, loop.settings, hold(loop.target));
+  paper.update(0.0, loop.x, std::vector<ContactFeedback>{first});
+  paper.update(1e-3, loop.x, std::vector<ContactFeedback>{turned});
+  EXPECT_TRUE(paper.ocp().contacts().onLink(3).frame_rotation.col(2).isApprox(Eigen::Vector3d(0, -1, 0), 1e-12));
+}
+
+TEST(Controller, RejectsABadForceDirectionTimeConstant) {
+  Loop loop;
+  for (const double bad : {-0.01, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    loop.settings.force_direction_time_constant = bad;
+    try {
+      Controller controller(loop.model, loop.settings, hold(loop.target));
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("force_direction_time_constant"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Controller, WithoutContactFeedbackTheOcpHasNoContacts) {
   Loop loop;
   loop.settings.use_contact_feedback = false;
@@ -140,7 +218,7 @@ TEST(CountAllocations, SeesHeapAllocations) {
 }
 
 // update() after construction allocates nothing, with contacts appearing, moving between links and
-// vanishing (0, 1, 2 and 7 contacts), and with faults.
+// vanishing (0, 1, 2 and 7 contacts), and with faults; with and without the force-direction filter.
 TEST(Controller, UpdateAllocatesNothing) {
   Loop loop;
   Data d(*loop.model);
@@ -153,23 +231,27 @@ TEST(Controller, UpdateAllocatesNothing) {
       const int link = links[i];
       const Eigen::Vector3d p = pointPosition(d, link, loop.model->link(link).collision_shapes.front().placement.translation +
                                                             Eigen::Vector3d(0.06, 0, 0));
-      sets[static_cast<size_t>(s)].push_back(ContactFeedback{link, p, Eigen::Vector3d(-6.0, 1.0, 2.0)});
+      sets[static_cast<size_t>(s)].push_back(ContactFeedback{link, p, Eigen::Vector3d(-6.0, 1.0 + i, 2.0)});
     }
   Eigen::VectorXd bad = loop.x;
   bad(0) = std::numeric_limits<double>::infinity();
   Eigen::VectorXd u(7);
-  loop.controller->update(0.0, loop.x, sets[1]);
-  long allocations = 0;
-  {
-    test::CountAllocations counter;
-    for (int i = 1; i < 60; ++i) {
-      const auto& feedback = sets[static_cast<size_t>(i % 4)];
-      const Command& c = loop.controller->update(1e-3 * i, i == 30 ? bad : loop.x, feedback);
-      loop.controller->feedbackPolicy(c, loop.x, u);
+  for (const double time_constant : {0.0, 0.02}) {
+    loop.settings.force_direction_time_constant = time_constant;
+    Controller controller(loop.model, loop.settings, hold(loop.target));
+    controller.update(0.0, loop.x, sets[1]);
+    long allocations = 0;
+    {
+      test::CountAllocations counter;
+      for (int i = 1; i < 60; ++i) {
+        const auto& feedback = sets[static_cast<size_t>(i % 4)];
+        const Command& c = controller.update(1e-3 * i, i == 30 ? bad : loop.x, feedback);
+        controller.feedbackPolicy(c, loop.x, u);
+      }
+      allocations = counter.count();
     }
-    allocations = counter.count();
+    EXPECT_EQ(allocations, 0) << "force_direction_time_constant " << time_constant;
   }
-  EXPECT_EQ(allocations, 0);
 }
 #endif  // CFMPC_TEST_NO_ALLOCATION_COUNTING
 

@@ -73,13 +73,15 @@ TEST(ScenarioLoader, OverridesChangeTheTreeBeforeConversion) {
   const Scenario s = loadScenario(path, {"world.obstacles.0.center.x=0.45", "controller.barrier.form=paper",
                                          "controller.horizon=8", "controller.barrier.links=[3]",
                                          "controller.warm_start=previous_solution",
-                                         "controller.running.posture=0.5"});
+                                         "controller.running.posture=0.5",
+                                         "controller.force_direction_time_constant=0.05"});
   EXPECT_DOUBLE_EQ(s.obstacles[0].center.x(), 0.45);
   EXPECT_EQ(s.controller.ocp.barrier.form, ForceBarrierForm::Paper);
   EXPECT_EQ(s.controller.ocp.horizon, 8);
   EXPECT_EQ(s.controller.ocp.barrier.links, std::vector<int>{3});
   EXPECT_EQ(s.controller.warm_start, WarmStart::PreviousSolution);
   EXPECT_DOUBLE_EQ(s.controller.ocp.running.posture, 0.5);
+  EXPECT_DOUBLE_EQ(s.controller.force_direction_time_constant, 0.05);
   EXPECT_EQ(s.controller.ocp.posture_reference, s.initial_q);  // q_ref defaults to where the scenario starts
 }
 
@@ -147,6 +149,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "expected a number in (0, 1)"},
         ErrorCase{"unknown_warm_start", "solver_iterations: 1", "solver_iterations: 1\n  warm_start: shifted",
                   "controller.warm_start", "expected one of interpolated, previous_solution"},
+        ErrorCase{"negative_force_direction_time_constant", "solver_iterations: 1",
+                  "solver_iterations: 1\n  force_direction_time_constant: -0.05", "controller.force_direction_time_constant",
+                  "expected a finite number >= 0 s"},
         ErrorCase{"vector_of_wrong_size", "center: [0.3, 0.0, 0.5]", "center: [0.3, 0.0]", "world.obstacles.0.center",
                   "expected a list of 3 finite numbers"},
         ErrorCase{"unknown_choice", "origin: initial_end_effector", "origin: elsewhere", "reference.origin",

@@ -11,8 +11,12 @@
 // torque limits; the next update after one starts cold.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "cfmpc/dynamics/kinematics.hpp"
@@ -41,6 +45,16 @@ struct ControllerSettings {
   ContactFeedbackLimits feedback_limits;
   bool use_contact_feedback = true;      // false: the OCP ignores contacts (the paper's comparison)
   WarmStart warm_start = WarmStart::Interpolated;
+  // τ_f [s] of a first-order low-pass on the direction of each link's fed-back force, which orients
+  // its spring (eq. 6); 0: none, each estimate as it comes (the paper). Not in the paper. MCP-EP's
+  // two-contact force error (2 N RMSE at 0.6 kHz) tilts the flange's 20 N by ~3° per estimate: a
+  // torque jitter of ~0.05 N m about the flange axis, which the wrist's 1.4e-4 kg m² and the damping a
+  // 25 ms node can command (~I/Δt) turn into ±4 rad/s (docs/notes/soak.md). The magnitude |λ̃| and
+  // the point r̃ pass as measured: a lag on the magnitude slows the force loop that the barrier and
+  // the regulation close, and one on the point drags the spring across the link when the contact
+  // moves (both made the soak's presses harder). A link's filter restarts from the measurement when
+  // its contact appears.
+  double force_direction_time_constant = 0.0;
   // A finite x̃ that no arm can be in is a sensor or bus fault, not a state to solve from (its
   // solution would become the next warm start): q more than `position_margin` [rad] outside the
   // model's limits, or |v| above `velocity_factor` times the velocity limit, gives StateOutOfRange.
@@ -111,7 +125,8 @@ class Controller {
   void safeCommand(ControllerStatus status);
   bool plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_state) const;
   bool setReferences(double t);
-  void ingestFeedback(Span<ContactFeedback> feedback);
+  void ingestFeedback(double t, Span<ContactFeedback> feedback);
+  ContactFeedback filtered(double t, const ContactFeedback& feedback);
   void prepareWarmStart(double t);
 
   std::shared_ptr<const Model> model_;
@@ -125,6 +140,11 @@ class Controller {
   Eigen::VectorXd last_accepted_q_;      // n
   Eigen::VectorXd state_error_;        // 2n, x − x₀ in the feedback policy
   std::vector<char> link_has_feedback_;  // n+1
+  // The force-direction low-pass per link (n+1; [0] unused): its state (world, the low-passed unit
+  // vector λ̃/|λ̃|), when it last ran, whether it has one.
+  std::vector<Eigen::Vector3d> filtered_direction_;
+  std::vector<double> filtered_at_;
+  std::vector<char> filter_running_;
   bool has_solution_ = false;
   double last_update_time_ = 0.0;
 };
@@ -138,7 +158,10 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
       command_(model_->nv()),
       last_accepted_q_(Eigen::VectorXd::Zero(model_->nq())),
       state_error_(Eigen::VectorXd::Zero(2 * model_->nv())),
-      link_has_feedback_(static_cast<size_t>(model_->nq()) + 1, 0) {
+      link_has_feedback_(static_cast<size_t>(model_->nq()) + 1, 0),
+      filtered_direction_(static_cast<size_t>(model_->nq()) + 1, Eigen::Vector3d::UnitZ()),
+      filtered_at_(static_cast<size_t>(model_->nq()) + 1, 0.0),
+      filter_running_(static_cast<size_t>(model_->nq()) + 1, 0) {
   if (!references_) throw std::invalid_argument("Controller: null reference trajectory");
   if (!(settings_.position_margin >= 0.0))
     throw std::invalid_argument("Controller: position_margin must be >= 0 rad (inf: no check), got " +
@@ -146,6 +169,9 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
   if (!(settings_.velocity_factor > 0.0))
     throw std::invalid_argument("Controller: velocity_factor must be > 0 (inf: no check), got " +
                                 std::to_string(settings_.velocity_factor));
+  if (!(settings_.force_direction_time_constant >= 0.0) || !std::isfinite(settings_.force_direction_time_constant))
+    throw std::invalid_argument("Controller: force_direction_time_constant must be finite and >= 0 s (0: no filter), got " +
+                                std::to_string(settings_.force_direction_time_constant));
   if (!(settings_.environment_stiffness > 0.0) || !std::isfinite(settings_.environment_stiffness))
     throw std::invalid_argument("Controller: environment stiffness k_env must be positive and finite, got " +
                                 std::to_string(settings_.environment_stiffness));
@@ -180,7 +206,26 @@ inline bool Controller::setReferences(double t) {
   return true;
 }
 
-inline void Controller::ingestFeedback(Span<ContactFeedback> feedback) {
+inline ContactFeedback Controller::filtered(double t, const ContactFeedback& feedback) {
+  const auto link = static_cast<size_t>(feedback.link);
+  const double magnitude = feedback.force.norm();  // ≥ minimum_force > 0: the feedback was accepted
+  const Eigen::Vector3d direction = feedback.force / magnitude;
+  Eigen::Vector3d& mean = filtered_direction_[link];
+  const double tau = settings_.force_direction_time_constant;
+  // α = 1 − e^(−Δt/τ_f): the exact discretization of the low-pass for feedback held over Δt. The
+  // state is the low-passed unit vector, not renormalized, so that a turning force turns it.
+  const double alpha = tau > 0.0 && filter_running_[link] ? 1.0 - std::exp(-std::max(0.0, t - filtered_at_[link]) / tau) : 1.0;
+  mean += alpha * (direction - mean);
+  // A mean shorter than ½ is of directions that disagree (a reversal, say): restart from this one.
+  if (mean.norm() < 0.5) mean = direction;
+  filtered_at_[link] = t;
+  filter_running_[link] = 1;
+  ContactFeedback out = feedback;
+  out.force = (magnitude / mean.norm()) * mean;
+  return out;
+}
+
+inline void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback) {
   ContactSet& set = ocp_->contacts();
   const int n = model_->nq();
   std::fill(command_.feedback_status.begin(), command_.feedback_status.end(), ContactFeedbackStatus::Accepted);
@@ -206,16 +251,19 @@ inline void Controller::ingestFeedback(Span<ContactFeedback> feedback) {
     }
     if (status == ContactFeedbackStatus::Accepted) {
       if (settings_.use_contact_feedback)
-        set.set(SpringContact::fromFeedback(f, data_.link_placement[static_cast<size_t>(f.link)],
-                                            settings_.environment_stiffness));
+        set.set(SpringContact::fromFeedback(filtered(t, f), data_.link_placement[link], settings_.environment_stiffness));
     } else if (status == ContactFeedbackStatus::BelowForceThreshold) {
       set.clear(f.link);
+      filter_running_[link] = 0;
     } else {
       ++command_.rejected_feedback;
     }
   }
   for (int link = 1; link <= n; ++link)
-    if (!link_has_feedback_[static_cast<size_t>(link)]) set.clear(link);
+    if (!link_has_feedback_[static_cast<size_t>(link)]) {
+      set.clear(link);
+      filter_running_[static_cast<size_t>(link)] = 0;
+    }
   command_.active_contacts = set.size();
 }
 
@@ -277,7 +325,7 @@ inline const Command& Controller::update(double t, const Eigen::Ref<const Eigen:
   if (!plausible(measured_state)) return finish(ControllerStatus::StateOutOfRange);
   last_accepted_q_ = measured_state.head(n);
   forwardKinematics(*model_, data_, measured_state.head(n));
-  ingestFeedback(feedback);
+  ingestFeedback(t, feedback);
   if (!setReferences(t)) return finish(ControllerStatus::InvalidReference);
 
   ocp_->problem().setInitialState(measured_state);
