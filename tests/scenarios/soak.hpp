@@ -60,6 +60,12 @@ struct PressRecord {
   double max_force = 0.0;         // [N], the largest true |λ| of this hand on its link
   double max_force_time = std::numeric_limits<double>::quiet_NaN();
   double contact_time = 0.0;      // [s] in contact
+  Eigen::Vector3d point_in_link = Eigen::Vector3d::Zero();  // where the hand touches, link frame [m]
+  Eigen::Vector3d push_in_link = Eigen::Vector3d::Zero();   // the hand's push there, link frame, unit
+  // ‖Jᵀd‖ at the touch (d the push in the world, J the point's Jacobian) [m/rad]: how far the point
+  // can move along the push per radian of joint motion, at best. Yielding δ takes at least
+  // δ / this of joint motion, before the end-effector task is counted (docs/notes/soak.md).
+  double yield_per_radian = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SoakReport {
@@ -186,6 +192,8 @@ inline SoakReport runSoak(const SoakOptions& options) {
     hand.path.push_back({press.end + approach, centre(clearance)});
     hand.path.push_back({press.end + 2.0 * approach, centre(away)});
     scenario.hands.push_back(hand);
+    press.point_in_link = local_point;
+    press.push_in_link = -local_normal;
     report.presses.push_back(press);
   }
 
@@ -194,8 +202,18 @@ inline SoakReport runSoak(const SoakOptions& options) {
   double next_rss = options.rss_start;
   double next_progress = 60.0;
   const auto finite = [](const Eigen::VectorXd* v) { return v && v->allFinite(); };
+  Data kinematics(model);
+  Eigen::MatrixXd jacobian(3, model.nv());
+  size_t next_touch = 0;  // presses are in order of their start
   RunOptions run;
   run.observer = [&](const PeriodRecord& r) {
+    for (; next_touch < report.presses.size() && r.time >= report.presses[next_touch].start - 1e-9; ++next_touch) {
+      PressRecord& press = report.presses[next_touch];
+      forwardKinematics(model, kinematics, r.measured_state->head(model.nq()));
+      pointJacobian(kinematics, press.link, press.point_in_link, jacobian);
+      const Eigen::Vector3d push = kinematics.link_placement[static_cast<size_t>(press.link)].rotation * press.push_in_link;
+      press.yield_per_radian = (jacobian.transpose() * push).norm();
+    }
     const bool ok = finite(r.measured_state) && finite(r.applied_torque) && (!r.updated || (r.command->torque.allFinite() &&
                                                                                              r.command->state.allFinite() &&
                                                                                              r.command->feedback_gain.allFinite()));
@@ -295,12 +313,12 @@ inline std::string toText(const SoakReport& r) {
   std::snprintf(line, sizeof line, "presses: %d, %d of them reached their link (> 1 N), largest %.2f N\n",
                 r.pressesScheduled(), r.pressesReached(), r.maxPressForce());
   out += line;
-  out += "press | link | start [s] | end [s] | max |lambda| [N] | at [s] | in contact [s]\n";
+  out += "press | link | start [s] | end [s] | max |lambda| [N] | at [s] | in contact [s] | yield at touch [m/rad]\n";
   for (size_t p = 0; p < r.presses.size(); ++p) {
     const PressRecord& press = r.presses[p];
     if (press.start > r.simulated) continue;
-    std::snprintf(line, sizeof line, "%zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f\n", p, press.link, press.start, press.end,
-                  press.max_force, press.max_force_time, press.contact_time);
+    std::snprintf(line, sizeof line, "%zu | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f\n", p, press.link, press.start,
+                  press.end, press.max_force, press.max_force_time, press.contact_time, press.yield_per_radian);
     out += line;
   }
   if (!r.rss.empty()) {
