@@ -141,10 +141,9 @@ class Controller {
   Eigen::VectorXd state_error_;        // 2n, x − x₀ in the feedback policy
   std::vector<char> link_has_feedback_;  // n+1
   // The force-direction low-pass per link (n+1; [0] unused): its state (world, the low-passed unit
-  // vector λ̃/|λ̃|), when it last ran, whether it has one.
+  // vector λ̃/|λ̃|) and when it last ran; it has one while the link has a spring.
   std::vector<Eigen::Vector3d> filtered_direction_;
   std::vector<double> filtered_at_;
-  std::vector<char> filter_running_;
   bool has_solution_ = false;
   double last_update_time_ = 0.0;
 };
@@ -160,8 +159,7 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
       state_error_(Eigen::VectorXd::Zero(2 * model_->nv())),
       link_has_feedback_(static_cast<size_t>(model_->nq()) + 1, 0),
       filtered_direction_(static_cast<size_t>(model_->nq()) + 1, Eigen::Vector3d::UnitZ()),
-      filtered_at_(static_cast<size_t>(model_->nq()) + 1, 0.0),
-      filter_running_(static_cast<size_t>(model_->nq()) + 1, 0) {
+      filtered_at_(static_cast<size_t>(model_->nq()) + 1, 0.0) {
   if (!references_) throw std::invalid_argument("Controller: null reference trajectory");
   if (!(settings_.position_margin >= 0.0))
     throw std::invalid_argument("Controller: position_margin must be >= 0 rad (inf: no check), got " +
@@ -207,21 +205,28 @@ inline bool Controller::setReferences(double t) {
 }
 
 inline ContactFeedback Controller::filtered(double t, const ContactFeedback& feedback) {
+  const double tau = settings_.force_direction_time_constant;
+  if (tau == 0.0) return feedback;  // the paper: each estimate as it comes
   const auto link = static_cast<size_t>(feedback.link);
   const double magnitude = feedback.force.norm();  // ≥ minimum_force > 0: the feedback was accepted
   const Eigen::Vector3d direction = feedback.force / magnitude;
   Eigen::Vector3d& mean = filtered_direction_[link];
-  const double tau = settings_.force_direction_time_constant;
-  // α = 1 − e^(−Δt/τ_f): the exact discretization of the low-pass for feedback held over Δt. The
-  // state is the low-passed unit vector, not renormalized, so that a turning force turns it.
-  const double alpha = tau > 0.0 && filter_running_[link] ? 1.0 - std::exp(-std::max(0.0, t - filtered_at_[link]) / tau) : 1.0;
+  // The filter lives as long as the link's spring: a link without one (a new contact, or one that
+  // was freed) starts from this measurement. α = 1 − e^(−Δt/τ_f) is the exact discretization of
+  // the low-pass for feedback held over Δt. The state is the low-passed unit vector, not
+  // renormalized, so that a turning force turns it.
+  const bool running = ocp_->contacts().isActive(feedback.link);
+  const double alpha = running ? 1.0 - std::exp(-std::max(0.0, t - filtered_at_[link]) / tau) : 1.0;
   mean += alpha * (direction - mean);
+  double length = mean.norm();
   // A mean shorter than ½ is of directions that disagree (a reversal, say): restart from this one.
-  if (mean.norm() < 0.5) mean = direction;
+  if (length < 0.5) {
+    mean = direction;
+    length = 1.0;
+  }
   filtered_at_[link] = t;
-  filter_running_[link] = 1;
   ContactFeedback out = feedback;
-  out.force = (magnitude / mean.norm()) * mean;
+  out.force = (magnitude / length) * mean;
   return out;
 }
 
@@ -254,16 +259,12 @@ inline void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback)
         set.set(SpringContact::fromFeedback(filtered(t, f), data_.link_placement[link], settings_.environment_stiffness));
     } else if (status == ContactFeedbackStatus::BelowForceThreshold) {
       set.clear(f.link);
-      filter_running_[link] = 0;
     } else {
       ++command_.rejected_feedback;
     }
   }
   for (int link = 1; link <= n; ++link)
-    if (!link_has_feedback_[static_cast<size_t>(link)]) {
-      set.clear(link);
-      filter_running_[static_cast<size_t>(link)] = 0;
-    }
+    if (!link_has_feedback_[static_cast<size_t>(link)]) set.clear(link);
   command_.active_contacts = set.size();
 }
 
