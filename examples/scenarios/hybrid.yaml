@@ -41,12 +41,9 @@ controller:
   # High c_p, lower c_r. posture (c_q ‖q − q_ref‖², q_ref = initial_q; not in the paper) holds the
   # arm's self-motion, which no other term does: without it the elbow yields to the hand by drifting
   # away from it, and over the soak's 42 presses it walked to joints 2, 3 and 7's limits
-  # (docs/notes/soak.md). velocity 2 (0.5 before): on a press that link 2 can hardly yield to, the
-  # yield plans rode the joint velocity limits and the arm swung back into the hand (28.7 N in the
-  # soak with seed 2; 17.2 N with 2, the swing smaller but not gone), for 0.22 cm instead of 0.06 cm
-  # on the circle.
-  running:  {position: 500.0, orientation: 50.0, velocity: 2.0, state_limits: 50.0, posture: 0.1}
-  terminal: {position: 500.0, orientation: 50.0, velocity: 2.0, state_limits: 50.0, posture: 0.1}
+  # (docs/notes/soak.md).
+  running:  {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0, posture: 0.1}
+  terminal: {position: 500.0, orientation: 50.0, velocity: 0.5, state_limits: 50.0, posture: 0.1}
   control_weight: 0.0005
   control_reference: gravity
   barrier:                      # eq. (16) on γ_set,1 = {1..6}
