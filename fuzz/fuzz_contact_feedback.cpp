@@ -1,8 +1,8 @@
 // Bytes → a measured state and up to 16 ContactFeedback entries → Controller::update on the LWR with
 // the controller of examples/scenarios/obstacle.yaml (the paper's scenario 1). The real-time path
 // must take anything: it never throws, its torque is finite and within the effort limits, its
-// status is one of the enum's values, and updates from a clean state without feedback are back to Ok
-// with no contact left in the OCP (controller.hpp).
+// status is one of the enum's values, and updates from a clean state without feedback, once the
+// springs' persistence has run out, are back to Ok with no contact left in the OCP (controller.hpp).
 //
 // Input: a byte per value. 0xFF takes the next 8 bytes as a raw double (NaN, Inf, huge, denormal);
 // any other byte b is nominal + int8(b) · scale, so that most inputs stay near the robot, where
@@ -126,7 +126,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
     // A finite but absurd state (q = 8e32 rad, fuzz/regressions/feedback/) was once solved and kept as
     // the warm start, and the next clean update failed from it; now it is StateOutOfRange.
-    const double t_next = std::isfinite(t) ? t + s.period : 1.0;
+    // After the springs' persistence (obstacle.yaml's contact_model), or at a time before t when t
+    // is too large for that to be added: either way every spring must be gone.
+    const double after = s.period + s.settings.contact_model.persistence;
+    const double t_next = std::isfinite(t) && t + after - t > s.settings.contact_model.persistence ? t + after : 1.0;
     const cfmpc::Command* clean = &controller.update(t_next, s.x0, {});
     checkCommand(*clean, *s.model, "clean");
     require(clean->status == cfmpc::ControllerStatus::Ok,

@@ -326,7 +326,7 @@ EstimatorFigures readEstimator(const Field& f, EstimatorFigures figures) {
 
 void readController(const Field& f, const Model& model, Scenario& s) {
   f.expectMap({"horizon", "time_step", "integrator", "end_effector_frame", "solver_iterations", "environment_stiffness",
-               "use_contact_feedback", "force_direction_time_constant", "feedback_policy", "update_mode", "warm_start",
+               "use_contact_feedback", "contact_model", "force_direction_time_constant", "feedback_policy", "update_mode", "warm_start",
                "running", "terminal", "control_weight", "control_reference", "position_limit_margin",
                "velocity_limit_margin", "posture_reference", "barrier", "regulation", "feedback_limits"});
   ControllerSettings& c = s.controller;
@@ -348,6 +348,20 @@ void readController(const Field& f, const Model& model, Scenario& s) {
   if (f.has("use_contact_feedback")) c.use_contact_feedback = f["use_contact_feedback"].boolean();
   if (f.has("force_direction_time_constant"))
     c.force_direction_time_constant = f["force_direction_time_constant"].nonNegative(" s");
+  if (f.has("contact_model")) {
+    const Field m = f["contact_model"];
+    m.expectMap({"smoothing_force", "persistence", "estimate_stiffness", "prior_force", "maximum_step_frequency"});
+    ContactModelSettings& cm = c.contact_model;
+    if (m.has("smoothing_force")) cm.smoothing_force = m["smoothing_force"].nonNegative(" N");
+    if (m.has("persistence")) {
+      cm.persistence = m["persistence"].nonNegative(" s");
+      if (cm.persistence > 0.0 && cm.smoothing_force == 0.0)
+        m["persistence"].fail("0 unless contact_model.smoothing_force > 0 (a persisting spring must be one-sided)");
+    }
+    if (m.has("estimate_stiffness")) cm.estimate_stiffness = m["estimate_stiffness"].boolean();
+    if (m.has("prior_force")) cm.prior_force = m["prior_force"].positive(" N");
+    if (m.has("maximum_step_frequency")) cm.maximum_step_frequency = m["maximum_step_frequency"].positive("");
+  }
   if (f.has("feedback_policy")) s.feedback_policy = f["feedback_policy"].boolean();
   if (f.has("warm_start"))
     c.warm_start = f["warm_start"].choice<WarmStart>(
@@ -579,9 +593,9 @@ Scenario convert(const Field& root, const std::string& file) {
   }
   // After the plant: each material must be stable at its sub-step (the simulator's check, here with the key).
   const double sub_step = s.simulator.plant.control_period / s.simulator.plant.sub_steps;
-  const auto stable = [&](const Field& material, const ContactMaterial& m) {
+  const auto stable = [&](const Field& material, const ContactMaterial& m, const std::string& owner) {
     try {
-      detail::checkContactStability(m, "contact", sub_step, s.simulator);
+      detail::checkContactStability(m, owner, sub_step, s.simulator);
     } catch (const std::invalid_argument& e) {
       material.fail(std::string("a material the plant's sub-step integrates (") + e.what() + ")");
     }
@@ -592,12 +606,12 @@ Scenario convert(const Field& root, const std::string& file) {
     if (w.has("obstacles"))
       for (const Field& o : w["obstacles"].items("a list of obstacles")) {
         s.obstacles.push_back(readObstacle(o));
-        stable(o["material"], s.obstacles.back().material);
+        stable(o["material"], s.obstacles.back().material, "obstacle '" + s.obstacles.back().name + "'");
       }
     if (w.has("hands"))
       for (const Field& h : w["hands"].items("a list of hands")) {
         s.hands.push_back(readHand(h, model));
-        stable(h["material"], s.hands.back().material);
+        stable(h["material"], s.hands.back().material, "human hand " + std::to_string(s.hands.size() - 1));
       }
   }
   readPhases(root["metrics"], model, s);

@@ -170,6 +170,8 @@ ScenarioSummary runScenario(const Scenario& scenario, const RunOptions& options)
   std::vector<int> status_counts(kControllerStatusCount, 0);
   std::vector<bool> link_touched(static_cast<size_t>(n) + 1, false);
   Intervals one_contact, two_contacts;
+  bool onset_in_contact = false;     // the onset link was in contact at the previous period
+  double onset_contact_start = 0.0;  // [s] when its current contact began
 
   std::FILE* log = nullptr;
   std::filesystem::path dir;
@@ -239,12 +241,35 @@ ScenarioSummary runScenario(const Scenario& scenario, const RunOptions& options)
       ++in_contact;
       if (!body[static_cast<size_t>(c.link)]) continue;
       const double magnitude = c.force.norm();
-      if (std::isnan(summary.first_contact_time_s)) summary.first_contact_time_s = t;
+      if (std::isnan(summary.first_contact_time_s)) {
+        summary.first_contact_time_s = t;
+        summary.onset.link = c.link;
+        summary.onset.time_s = t;
+        summary.onset.approach_speed_m_s = c.depth_rate;
+      }
       if (magnitude > summary.max_contact_force_N) {
         summary.max_contact_force_N = magnitude;
         summary.max_contact_force_link = c.link;
         summary.max_contact_force_time_s = t;
       }
+    }
+    if (summary.onset.link > 0) {
+      ContactOnsetSummary& o = summary.onset;
+      const TrueContact* c = simulator.trueContacts().ofLink(o.link);
+      if (c && !onset_in_contact) {
+        ++o.contacts_made;
+        onset_contact_start = t;
+      }
+      if (c) {
+        const double magnitude = c->force.norm();
+        if (t < o.time_s + ContactOnsetSummary::kImpactWindow - 1e-9) o.impact_peak_N = std::max(o.impact_peak_N, magnitude);
+        else o.max_after_impact_N = std::max(o.max_after_impact_N, magnitude);
+        if (std::isnan(o.settled_time_s) && t - onset_contact_start >= ContactOnsetSummary::kSettledAfter - 1e-9)
+          o.settled_time_s = t;
+      } else if (onset_in_contact && !std::isnan(o.settled_time_s)) {
+        ++o.losses_after_settling;
+      }
+      onset_in_contact = c != nullptr;
     }
     one_contact.sample(in_contact >= 1, t, period, 0.05);
     two_contacts.sample(in_contact >= 2, t, period, 0.05);
@@ -364,7 +389,14 @@ std::string toJson(const ScenarioSummary& s) {
     << ",\n  \"max_contact_force_N\": " << number(s.max_contact_force_N)
     << ",\n  \"max_contact_force_link\": " << s.max_contact_force_link
     << ",\n  \"max_contact_force_time_s\": " << number(s.max_contact_force_time_s)
-    << ",\n  \"first_contact_time_s\": " << number(s.first_contact_time_s) << ",\n  \"phases\": {";
+    << ",\n  \"first_contact_time_s\": " << number(s.first_contact_time_s)
+    << ",\n  \"onset\": {\"link\": " << s.onset.link << ", \"time_s\": " << number(s.onset.time_s)
+    << ", \"approach_speed_m_s\": " << number(s.onset.approach_speed_m_s)
+    << ", \"impact_peak_N\": " << number(s.onset.impact_peak_N)
+    << ", \"max_after_impact_N\": " << number(s.onset.max_after_impact_N)
+    << ", \"contacts_made\": " << s.onset.contacts_made << ", \"settled_time_s\": " << number(s.onset.settled_time_s)
+    << ", \"losses_after_settling\": " << s.onset.losses_after_settling << "}"
+    << ",\n  \"phases\": {";
   for (size_t p = 0; p < s.phases.size(); ++p) {
     const PhaseSummary& ph = s.phases[p];
     j << (p ? "," : "") << "\n    " << quoted(ph.name) << ": {\"start_s\": " << number(ph.start)
@@ -391,6 +423,11 @@ std::string toText(const ScenarioSummary& s) {
   t << "  max contact force on the body: " << s.max_contact_force_N << " N";
   if (s.max_contact_force_link > 0) t << " (link " << s.max_contact_force_link << " at " << s.max_contact_force_time_s << " s)";
   if (std::isfinite(s.first_contact_time_s)) t << ", first contact at " << s.first_contact_time_s << " s";
+  if (s.onset.link > 0)
+    t << "\n  onset on link " << s.onset.link << ": approach " << s.onset.approach_speed_m_s * 1e3 << " mm/s, impact (first "
+      << ContactOnsetSummary::kImpactWindow * 1e3 << " ms) " << s.onset.impact_peak_N << " N, after it "
+      << s.onset.max_after_impact_N << " N; contacts made " << s.onset.contacts_made << ", lost after settling "
+      << s.onset.losses_after_settling;
   t << "\n";
   for (const PhaseSummary& p : s.phases) {
     t << "  phase " << p.name << " [" << p.start << ", " << p.end << ") s: position RMSE " << p.position_rmse_cm << " cm";

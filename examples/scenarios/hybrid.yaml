@@ -37,6 +37,12 @@ controller:
   # RMS, peaks 7.4 rad/s, in the hand phase, and past 3x its velocity limit in the soak. With it:
   # 1.0 rad/s RMS, peaks 3.6 (docs/notes/soak.md).
   force_direction_time_constant: 0.02
+  # One-sided springs (1 N smoothing; not in the paper): a plan that yields to the hand frees the link
+  # instead of the paper's spring pulling it back. In the soak they took seed 2's worst press (link 2,
+  # which can hardly yield) from 28.7 to 17.7 N, every update Ok, the other seeds unchanged. The rest
+  # of obstacle.yaml's rigid-contact model (persistence, estimated stiffness) made this soft, moving
+  # hand worse and is off (docs/notes/rigid-contacts.md).
+  contact_model: {smoothing_force: 1.0}
   update_mode: lock_step
   # High c_p, lower c_r. posture (c_q ‖q − q_ref‖², q_ref = initial_q; not in the paper) holds the
   # arm's self-motion, which no other term does: without it the elbow yields to the hand by drifting

@@ -22,6 +22,15 @@ controller:
   solver_iterations: 1          # Box-FDDP iterations per 1 ms update (warm-started)
   environment_stiffness: 3500   # k_env [N/m] of the controller's spring model (§IV-A.2)
   use_contact_feedback: true
+  # Beyond the paper, for objects stiffer than k_env (docs/notes/rigid-contacts.md): one-sided springs
+  # (1 N smoothing) that outlive their feedback by 0.3 s, so that a link bouncing off a rigid box
+  # comes back to it knowing where it is; and each spring's stiffness estimated from its feedback
+  # (force against the point's displacement, prior k_env worth 5 N), from k_env up to the stiffest a
+  # 25 ms node carries on the contact's effective mass, m_eff (1.3/Δt)². Without it the box at
+  # 1e5 N/m and above rings or bounces (README.md, "Rigid obstacles"); the paper's model is
+  # contact_model: {} (all off).
+  contact_model: {smoothing_force: 1.0, persistence: 0.3, estimate_stiffness: true, prior_force: 5.0,
+                  maximum_step_frequency: 1.3}
   update_mode: lock_step
   running:  {position: 500.0, velocity: 0.5, state_limits: 50.0}   # c_p, c_v; c_r = 0
   terminal: {position: 500.0, velocity: 0.5, state_limits: 50.0}
@@ -50,6 +59,7 @@ world:
     # 1e4 N/m with 50 N s/m, is that of a padded rigid object (a box with a foam or rubber cover):
     # stiffer than the controller's k_env = 3500 N/m — the controller must not rely on knowing it —
     # yet soft enough that the plant's 0.1 ms sub-step integrates it with margin (step_stability.hpp).
+    # scripts/stiffness-sweep.sh runs it from 1e3 to 1e7 N/m (raising plant.sub_steps as needed).
     - name: box
       type: box
       center: [0.275, 0.0, 0.5225]

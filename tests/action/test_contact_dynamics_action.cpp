@@ -18,6 +18,12 @@ struct ActionCase {
   std::string name;
   int contacts;
   EulerIntegrator integrator;
+  double smoothing_force = 0.0;  // > 0: one-sided springs (spring_contact.hpp)
+  // On Fx. One-sided, the ramp's third derivative (≈ 1/s² with s = 20 N / k_env = 5.7 mm) makes the
+  // central difference's truncation (h |J|)² φ'''/6 ≈ (5e-5 m)² · 3e4 m⁻² / 6 ≈ 1e-5 of φ' ≈ ½; a
+  // missing φ' (−K J instead of −φ' K J) moves Fx by ≥ 1e-2 of its scale. The ramp's slope itself
+  // is checked to 1e-6 in tests/ocp/test_spring_contact.cpp, the costs on it in test_costs.
+  double tolerance = 1e-6;
 };
 std::ostream& operator<<(std::ostream& os, const ActionCase& c) { return os << c.name; }
 
@@ -27,8 +33,10 @@ std::shared_ptr<const Model> lwr() {
 }
 
 // Contacts on `count` links, as built from feedback at the configuration q: a point near the link's
-// first collision shape and a force of 5–25 N in a random direction.
-void placeContacts(const Model& model, const Eigen::VectorXd& q, int count, test::RandomStates& rnd, ContactSet& set) {
+// first collision shape and a force of 5–25 N in a random direction. One-sided with a smoothing force
+// of 20 N, those forces span the ramp: its tail (|λ̃| < 10 N, δ < 0), its middle and its linear part.
+void placeContacts(const Model& model, const Eigen::VectorXd& q, int count, test::RandomStates& rnd, ContactSet& set,
+                   double smoothing_force = 0.0) {
   Data data(model);
   forwardKinematics(model, data, q);
   set.clear();
@@ -38,7 +46,7 @@ void placeContacts(const Model& model, const Eigen::VectorXd& q, int count, test
     const Eigen::Vector3d local = model.link(link).collision_shapes.front().placement.translation + rnd.vector3(0.05);
     const Eigen::Vector3d direction = rnd.vector3().normalized();
     ContactFeedback feedback{link, pointPosition(data, link, local), (15.0 + 10.0 * rnd.vector3()(0)) * direction};
-    set.set(SpringContact::fromFeedback(feedback, data.link_placement[static_cast<size_t>(link)], 3500.0));
+    set.set(SpringContact::fromFeedback(feedback, data.link_placement[static_cast<size_t>(link)], 3500.0, smoothing_force));
   }
 }
 
@@ -60,7 +68,7 @@ TEST_P(ContactDynamicsActionTest, DynamicsDerivativesMatchNumDiff) {
   Data scratch(*model);
   for (int s = 0; s < 10; ++s) {
     const Eigen::VectorXd q = rnd.configuration();
-    placeContacts(*model, q, GetParam().contacts, rnd, *contacts);
+    placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force);
     ASSERT_EQ(contacts->size(), GetParam().contacts);
     Eigen::VectorXd x(2 * n);
     x << q, rnd.vector();
@@ -70,7 +78,7 @@ TEST_P(ContactDynamicsActionTest, DynamicsDerivativesMatchNumDiff) {
     numdiff.calc(*nd_data, x, u);
     numdiff.calcDiff(*nd_data, x, u);
     EXPECT_TRUE(data->xnext.isApprox(nd_data->xnext, 1e-15));
-    EXPECT_LT(test::relativeError(data->Fx, nd_data->Fx), 1e-6) << "state " << s << "\n" << data->Fx - nd_data->Fx;
+    EXPECT_LT(test::relativeError(data->Fx, nd_data->Fx), GetParam().tolerance) << "state " << s << "\n" << data->Fx - nd_data->Fx;
     EXPECT_LT(test::relativeError(data->Fu, nd_data->Fu), 1e-6) << "state " << s;
   }
 }
@@ -85,7 +93,7 @@ TEST_P(ContactDynamicsActionTest, AccelerationUsesThePredictedContactForces) {
   auto data = action.createData();
   test::RandomStates rnd(*model, 5);
   const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector(), u = rnd.vector(10.0);
-  placeContacts(*model, q, GetParam().contacts, rnd, *contacts);
+  placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force);
   Eigen::VectorXd x(2 * n);
   x << q, v;
   action.calc(*data, x, u);
@@ -108,7 +116,9 @@ INSTANTIATE_TEST_SUITE_P(Contacts, ContactDynamicsActionTest,
                                            ActionCase{"seven_semi_implicit", 7, EulerIntegrator::SemiImplicit},
                                            ActionCase{"none_explicit", 0, EulerIntegrator::Explicit},
                                            ActionCase{"two_explicit", 2, EulerIntegrator::Explicit},
-                                           ActionCase{"seven_explicit", 7, EulerIntegrator::Explicit}),
+                                           ActionCase{"seven_explicit", 7, EulerIntegrator::Explicit},
+                                           ActionCase{"two_one_sided_explicit", 2, EulerIntegrator::Explicit, 20.0, 1e-4},
+                                           ActionCase{"seven_one_sided_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4}),
                          [](const ::testing::TestParamInfo<ActionCase>& info) { return info.param.name; });
 
 // The whole node, dynamics and every cost of the paper, against its numdiff twin: Fx, Fu, Lx, Lu.

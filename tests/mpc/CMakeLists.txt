@@ -27,3 +27,6 @@ target_compile_definitions(test_controller_eigen_no_malloc PRIVATE EIGEN_RUNTIME
 # Issue 7 (2): each runtime fault gets a status and a safe command, and the next good input recovers.
 cfmpc_add_test(test_controller_faults test_controller_faults.cpp)
 target_include_directories(test_controller_faults PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+
+# The online contact-stiffness estimate (rigid contacts, docs/notes/rigid-contacts.md).
+cfmpc_add_test(test_contact_stiffness_estimator test_contact_stiffness_estimator.cpp)

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <functional>
+
 #include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "mpc_protocol.hpp"
@@ -199,6 +203,92 @@ TEST(Controller, RejectsABadForceDirectionTimeConstant) {
   }
 }
 
+// Rigid contacts (ControllerSettings::contact_model, docs/notes/rigid-contacts.md): one-sided springs
+// that outlive their feedback by the persistence, and stiffness estimated from the feedback between
+// k_env and m_eff (ω_max/Δt)².
+TEST(Controller, OneSidedSpringsPersistAfterTheirFeedbackEnds) {
+  Loop loop;
+  loop.settings.contact_model.smoothing_force = 1.0;
+  loop.settings.contact_model.persistence = 0.1;
+  Controller controller(loop.model, loop.settings, hold(loop.target));
+  Data d(*loop.model);
+  forwardKinematics(*loop.model, d, loop.x.head(7));
+  const ContactFeedback touch{3, pointPosition(d, 3, Eigen::Vector3d(0.065, 0.0, 0.1)), Eigen::Vector3d(-8.0, 0.0, 0.0)};
+  const ContactSet& set = controller.ocp().contacts();
+  controller.update(0.0, loop.x, std::vector<ContactFeedback>{touch});
+  ASSERT_TRUE(set.isActive(3));
+  EXPECT_TRUE(set.onLink(3).oneSided());
+  EXPECT_NEAR((set.onLink(3).force(touch.point) - touch.force).norm(), 0.0, 1e-12);
+  // No feedback, or one too weak to orient a spring: kept until 0.1 s after the last accepted one.
+  const ContactFeedback faint{3, touch.point, Eigen::Vector3d(-0.1, 0.0, 0.0)};
+  const Command& weak = controller.update(0.05, loop.x, std::vector<ContactFeedback>{faint});
+  EXPECT_EQ(weak.feedback_status[3], ContactFeedbackStatus::BelowForceThreshold);
+  EXPECT_TRUE(set.isActive(3));
+  controller.update(0.1, loop.x, {});
+  EXPECT_TRUE(set.isActive(3));
+  EXPECT_EQ(controller.lastCommand().active_contacts, 1);
+  controller.update(0.101, loop.x, {});
+  EXPECT_FALSE(set.isActive(3));
+  // Without persistence (the paper) a link without feedback is free at once.
+  loop.settings.contact_model.persistence = 0.0;
+  Controller paper(loop.model, loop.settings, hold(loop.target));
+  paper.update(0.0, loop.x, std::vector<ContactFeedback>{touch});
+  paper.update(1e-3, loop.x, {});
+  EXPECT_FALSE(paper.ocp().contacts().isActive(3));
+}
+
+// A large force that appears at once where the link stood still the update before is a rigid
+// contact: the first spring already has the upper bound m_eff (ω_max/Δt)², m_eff = 1/(nᵀ J M⁻¹ Jᵀ n)
+// at x̃ (checked here against a direct solve). Growing force at a fixed configuration keeps it there.
+// With the estimate off, k_env.
+TEST(Controller, EstimatedStiffnessOfARigidContactIsTheNodesBound) {
+  Loop loop;
+  loop.settings.contact_model.estimate_stiffness = true;
+  loop.settings.contact_model.maximum_step_frequency = 1.3;
+  Controller controller(loop.model, loop.settings, hold(loop.target));
+  const Model& model = *loop.model;
+  Data d(model);
+  const Eigen::VectorXd q = loop.x.head(7);
+  forwardKinematics(model, d, q);
+  const Eigen::Vector3d local(0.065, 0.0, 0.1), n(-1.0, 0.0, 0.0);
+  const Eigen::Vector3d point = pointPosition(d, 3, local);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, 7);
+  pointJacobian(d, 3, local, J);
+  crba(model, d, q);
+  const Eigen::VectorXd b = J.transpose() * n;
+  const double effective_mass = 1.0 / b.dot(d.M.ldlt().solve(b));
+  const double bound = effective_mass * std::pow(1.3 / loop.settings.ocp.time_step, 2);
+  ASSERT_GT(bound, loop.settings.environment_stiffness);
+  controller.update(0.0, loop.x, {});
+  for (int i = 1; i <= 5; ++i) {
+    // 60 N at once, then more: c ≤ (ε²/k_env)/(ε² + 60²/2) = 3.9e-6 m/N, stiffer than the bound.
+    controller.update(1e-3 * i, loop.x, std::vector<ContactFeedback>{{3, point, -(56.0 + 4.0 * i) * n}});
+    EXPECT_NEAR(controller.ocp().contacts().onLink(3).environment_stiffness, bound, 1e-9 * bound) << "update " << i;
+  }
+  loop.settings.contact_model.estimate_stiffness = false;
+  Controller fixed(loop.model, loop.settings, hold(loop.target));
+  fixed.update(0.0, loop.x, std::vector<ContactFeedback>{{3, point, -4.0 * n}});
+  EXPECT_EQ(fixed.ocp().contacts().onLink(3).environment_stiffness, loop.settings.environment_stiffness);
+}
+
+TEST(Controller, RejectsBadContactModelSettings) {
+  const auto rejected = [](const std::function<void(ContactModelSettings&)>& change, const std::string& key) {
+    Loop loop;
+    change(loop.settings.contact_model);
+    try {
+      Controller controller(loop.model, loop.settings, hold(loop.target));
+      ADD_FAILURE() << "accepted a bad " << key;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  rejected([](ContactModelSettings& c) { c.smoothing_force = -1.0; }, "smoothing_force");
+  rejected([](ContactModelSettings& c) { c.persistence = std::nan(""); }, "persistence");
+  rejected([](ContactModelSettings& c) { c.persistence = 0.2; }, "one-sided");  // a two-sided spring cannot persist
+  rejected([](ContactModelSettings& c) { c.prior_force = 0.0; }, "prior_force");
+  rejected([](ContactModelSettings& c) { c.maximum_step_frequency = -2.0; }, "maximum_step_frequency");
+}
+
 TEST(Controller, WithoutContactFeedbackTheOcpHasNoContacts) {
   Loop loop;
   loop.settings.use_contact_feedback = false;
@@ -236,8 +326,12 @@ TEST(Controller, UpdateAllocatesNothing) {
   Eigen::VectorXd bad = loop.x;
   bad(0) = std::numeric_limits<double>::infinity();
   Eigen::VectorXd u(7);
-  for (const double time_constant : {0.0, 0.02}) {
-    loop.settings.force_direction_time_constant = time_constant;
+  for (const double time_constant : {0.0, 0.02, -1.0}) {
+    // −1: the rigid-contact model of obstacle.yaml (one-sided, persisting, estimated stiffness).
+    loop.settings.force_direction_time_constant = std::max(0.0, time_constant);
+    loop.settings.contact_model.smoothing_force = time_constant < 0.0 ? 1.0 : 0.0;
+    loop.settings.contact_model.persistence = time_constant < 0.0 ? 0.3 : 0.0;
+    loop.settings.contact_model.estimate_stiffness = time_constant < 0.0;
     Controller controller(loop.model, loop.settings, hold(loop.target));
     controller.update(0.0, loop.x, sets[1]);
     long allocations = 0;

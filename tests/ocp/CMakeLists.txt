@@ -6,3 +6,4 @@ if(CFMPC_CAN_COUNT_ALLOCATIONS)
   cfmpc_add_test(test_cost_allocation test_cost_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp
     LABELS allocation)
 endif()
+cfmpc_add_test(test_spring_contact test_spring_contact.cpp)

@@ -64,6 +64,7 @@ struct CostCase {
   std::vector<double> contact_forces; // |λ̃| [N] of each of those contacts
   bool exact_in_x = false;            // Hessian exact (not Gauss–Newton) in x = (q, v)
   bool exact_in_u = false;            // Hessian exact in u (Luu and Lxu)
+  double smoothing_force = 0.0;       // > 0: one-sided springs (spring_contact.hpp)
 };
 
 inline std::ostream& operator<<(std::ostream& os, const CostCase& c) { return os << c.name; }
@@ -169,6 +170,15 @@ inline std::vector<CostCase> costCases() {
     // Scenario #2: the barrier on links 1..6 only; link 7's 16 N is not its concern.
     cases.push_back({"barrier_" + tag + "_links_1_to_6_of_7", barrier({1, 2, 3, 4, 5, 6}), {}, seven, mixed});
   }
+  // One-sided springs with a 40 N smoothing force: 16 N sits in the ramp's tail (δ < 0, φ' ≈ 0.39),
+  // 20 N at δ = 0 (φ' = ½), 30 N past it (φ' ≈ 0.69); the barrier acts on all three (b λ_max = 13.5 N).
+  const auto c1_barrier = [](const Model& m) {
+    return std::make_unique<ContactForceBarrierCost>(m, 1.2, std::vector<int>{1, 2, 3, 4, 5, 6, 7}, kMaximumForce,
+                                                     kBarrierScale, F::ContinuouslyDifferentiable);
+  };
+  cases.push_back({"barrier_c1_one_sided_links_2_5_7", c1_barrier, {}, {2, 5, 7}, {16.0, 20.0, 30.0}, false, false, 40.0});
+  cases.push_back({"regulation_x_only_one_sided_links_3_and_7", regulation({3, 7}, x_only, {20.0, 0.0, 0.0}), {}, {3, 7},
+                   {16.0, 30.0}, false, false, 40.0});
   return cases;
 }
 
@@ -197,7 +207,7 @@ class CaseNode {
       feedback.link = link;
       feedback.point = placement.act(states.vector3(0.06));
       feedback.force = c.contact_forces[i] * randomUnit(rng);
-      contacts.set(SpringContact::fromFeedback(feedback, placement, kEnvironmentStiffness));
+      contacts.set(SpringContact::fromFeedback(feedback, placement, kEnvironmentStiffness, c.smoothing_force));
     }
     workspace.evaluate(model_, contacts, q, true);
     if (c.prepare) c.prepare(cost, model_, workspace.kinematics, rng);

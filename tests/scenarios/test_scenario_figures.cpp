@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "cfmpc/sim/scenario.hpp"
@@ -109,6 +110,48 @@ TEST(ScenarioFigures, HybridWithoutFeedbackDoesNotRegulateTheForce) {
   ASSERT_FALSE(s.plant_failed);
   EXPECT_GT(s.phase("constant_pose")->force_rmse_N, 5.0);
 }
+
+}  // namespace
+}  // namespace cfmpc
+
+namespace cfmpc {
+namespace {
+
+// Rigid obstacles (README.md, "Rigid obstacles"): the obstacle scenario stopped 3 s after its contact
+// (at 5.12 s; the approach as in the file, 14 mm/s at the touch) on boxes of 1e4, 1e6 and 1e7 N/m with
+// the box's damping ratio as shipped (d ∝ √k: 50 N s/m at 1e4), the plant sub-stepped as each needs.
+// After the 50 ms of the impact the link's force stays within λ_max + 10 %; every update is Ok; the
+// contact, once it has lasted 0.5 s, is not lost again. (The 4 s approach of shortObstacle arrives at
+// 22 mm/s: at 1e7 N/m its impact is 262 N and the force after it 35 N, docs/notes/rigid-contacts.md.)
+struct RigidCase {
+  const char* name;
+  double stiffness, damping;
+  int sub_steps;
+};
+class RigidObstacle : public ::testing::TestWithParam<RigidCase> {};
+
+TEST_P(RigidObstacle, ForceStaysGentleAfterTheImpact) {
+  const RigidCase c = GetParam();
+  std::vector<std::string> overrides{"duration=8.2"};
+  overrides.push_back("world.obstacles.0.material.stiffness=" + std::to_string(c.stiffness));
+  overrides.push_back("world.obstacles.0.material.damping=" + std::to_string(c.damping));
+  overrides.push_back("plant.sub_steps=" + std::to_string(c.sub_steps));
+  const ScenarioSummary s = runScenario(loadScenario(kObstacle, overrides));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  ASSERT_EQ(s.onset.link, 3);
+  EXPECT_GT(s.onset.max_after_impact_N, 10.0) << "the arm must really lean on the box";
+  EXPECT_LE(s.onset.max_after_impact_N, 16.5);  // λ_max = 15 N + 10 %
+  ASSERT_EQ(s.status_counts.size(), 1u);
+  EXPECT_EQ(s.status_counts[0].first, "ok");
+  EXPECT_FALSE(std::isnan(s.onset.settled_time_s));
+  EXPECT_EQ(s.onset.losses_after_settling, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Stiffness, RigidObstacle,
+                         ::testing::Values(RigidCase{"foam_1e4", 1e4, 50.0, 10}, RigidCase{"hard_1e6", 1e6, 500.0, 20},
+                                           RigidCase{"steel_1e7", 1e7, 1581.0, 40}),
+                         [](const ::testing::TestParamInfo<RigidCase>& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace cfmpc

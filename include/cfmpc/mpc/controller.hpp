@@ -19,8 +19,11 @@
 #include <string>
 #include <vector>
 
+#include "cfmpc/dynamics/crba.hpp"
+#include "cfmpc/dynamics/detail/cholesky.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/mpc/contact_stiffness_estimator.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
 #include "cfmpc/ocp/contact_feedback.hpp"
 #include "cfmpc/ocp/contact_ocp.hpp"
@@ -38,10 +41,31 @@ enum class WarmStart {
   PreviousSolution,
 };
 
+// How contact feedback becomes the OCP's springs beyond the paper's eqs. (6)–(9), for contacts stiffer
+// than the model (docs/notes/rigid-contacts.md). The defaults are the paper's.
+struct ContactModelSettings {
+  // k_env s [N] > 0: one-sided springs (spring_contact.hpp) that push and never pull, so that a
+  // predicted motion away from the contact frees the link; 0: the paper's spring.
+  double smoothing_force = 0.0;
+  // [s] a link's spring outlives its last accepted feedback by this long (one-sided only): a link
+  // that bounces off a rigid object and comes back meets the object where it was, instead of a
+  // plan that knows nothing of it. 0: a link without feedback is free (the paper).
+  double persistence = 0.0;
+  // k of each spring estimated online from its feedback (contact_stiffness_estimator.hpp) instead
+  // of k_env, between k_env and the stiffest a node can carry, k_max = m_eff (ω_max/Δt)² with
+  // ω_max Δt = `maximum_step_frequency` and m_eff = 1/(nᵀ J M⁻¹ Jᵀ n) at x̃: on a rigid object the
+  // force loop's gain per update is about 1/(ω_max Δt)². `prior_force` ε [N]: the force variation
+  // that the prior k_env is worth.
+  bool estimate_stiffness = false;
+  double prior_force = 5.0;
+  double maximum_step_frequency = 1.3;
+};
+
 struct ControllerSettings {
   ContactOcpSettings ocp;
   BoxFddpSettings solver;                // max_iterations is the per-update budget
   double environment_stiffness = 3500.0;  // k_env [N/m] of every spring built from feedback (§IV-A.2)
+  ContactModelSettings contact_model;
   ContactFeedbackLimits feedback_limits;
   bool use_contact_feedback = true;      // false: the OCP ignores contacts (the paper's comparison)
   WarmStart warm_start = WarmStart::Interpolated;
@@ -127,6 +151,8 @@ class Controller {
   bool setReferences(double t);
   void ingestFeedback(double t, Span<ContactFeedback> feedback);
   ContactFeedback filtered(double t, const ContactFeedback& feedback);
+  double springStiffness(const ContactFeedback& feedback, bool running);
+  double effectiveMass(int link, const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal);
   void prepareWarmStart(double t);
 
   std::shared_ptr<const Model> model_;
@@ -144,7 +170,15 @@ class Controller {
   // vector λ̃/|λ̃|) and when it last ran; it has one while the link has a spring.
   std::vector<Eigen::Vector3d> filtered_direction_;
   std::vector<double> filtered_at_;
+  std::vector<double> felt_at_;  // n+1 [s], when each link's spring was last built from feedback
+  std::vector<ContactStiffnessEstimator> stiffness_;  // n+1, per link ([0] unused)
+  bool mass_factor_current_ = false;                  // data_.mass_matrix_factor is that of M(q̃)
+  Eigen::Matrix<double, 3, Eigen::Dynamic> point_jacobian_;  // 3 x n, scratch of effectiveMass
+  Eigen::VectorXd joint_normal_;                      // n, scratch: L⁻¹ Jᵀ n
+  Eigen::VectorXd previous_q_;                        // n, q̃ of the update before this one
+  Data previous_data_;                                // kinematics at previous_q_
   bool has_solution_ = false;
+  bool has_accepted_state_ = false;
   double last_update_time_ = 0.0;
 };
 
@@ -159,7 +193,13 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
       state_error_(Eigen::VectorXd::Zero(2 * model_->nv())),
       link_has_feedback_(static_cast<size_t>(model_->nq()) + 1, 0),
       filtered_direction_(static_cast<size_t>(model_->nq()) + 1, Eigen::Vector3d::UnitZ()),
-      filtered_at_(static_cast<size_t>(model_->nq()) + 1, 0.0) {
+      filtered_at_(static_cast<size_t>(model_->nq()) + 1, 0.0),
+      felt_at_(static_cast<size_t>(model_->nq()) + 1, 0.0),
+      stiffness_(static_cast<size_t>(model_->nq()) + 1),
+      point_jacobian_(3, model_->nv()),
+      joint_normal_(model_->nv()),
+      previous_q_(Eigen::VectorXd::Zero(model_->nq())),
+      previous_data_(*model_) {
   if (!references_) throw std::invalid_argument("Controller: null reference trajectory");
   if (!(settings_.position_margin >= 0.0))
     throw std::invalid_argument("Controller: position_margin must be >= 0 rad (inf: no check), got " +
@@ -173,6 +213,23 @@ inline Controller::Controller(std::shared_ptr<const Model> model, const Controll
   if (!(settings_.environment_stiffness > 0.0) || !std::isfinite(settings_.environment_stiffness))
     throw std::invalid_argument("Controller: environment stiffness k_env must be positive and finite, got " +
                                 std::to_string(settings_.environment_stiffness));
+  const ContactModelSettings& cm = settings_.contact_model;
+  if (!(cm.smoothing_force >= 0.0) || !std::isfinite(cm.smoothing_force))
+    throw std::invalid_argument("Controller: contact_model.smoothing_force must be finite and >= 0 N (0: the paper's spring), got " +
+                                std::to_string(cm.smoothing_force));
+  if (!(cm.persistence >= 0.0) || !std::isfinite(cm.persistence))
+    throw std::invalid_argument("Controller: contact_model.persistence must be finite and >= 0 s, got " +
+                                std::to_string(cm.persistence));
+  if (cm.persistence > 0.0 && cm.smoothing_force == 0.0)
+    throw std::invalid_argument("Controller: contact_model.persistence = " + std::to_string(cm.persistence) +
+                                " s needs one-sided springs (contact_model.smoothing_force > 0): the paper's spring would "
+                                "pull back a link that has left its contact");
+  if (!(cm.prior_force > 0.0) || !std::isfinite(cm.prior_force))
+    throw std::invalid_argument("Controller: contact_model.prior_force must be finite and > 0 N, got " +
+                                std::to_string(cm.prior_force));
+  if (!(cm.maximum_step_frequency > 0.0) || !std::isfinite(cm.maximum_step_frequency))
+    throw std::invalid_argument("Controller: contact_model.maximum_step_frequency must be finite and > 0, got " +
+                                std::to_string(cm.maximum_step_frequency));
   ocp_ = std::make_unique<ContactOcp>(model_, settings_.ocp);
   solver_ = std::make_unique<BoxFddp>(ocp_->problem(), settings_.solver);
   const int n = model_->nv();
@@ -230,14 +287,53 @@ inline ContactFeedback Controller::filtered(double t, const ContactFeedback& fee
   return out;
 }
 
+inline double Controller::effectiveMass(int link, const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal) {
+  if (!mass_factor_current_) {
+    crba(*model_, data_, last_accepted_q_);
+    mass_factor_current_ = detail::choleskyFactor(data_.M, data_.mass_matrix_factor);
+    if (!mass_factor_current_) return 0.0;  // M(q̃) not positive definite: no bound beyond k_env
+  }
+  // 1/m_eff = nᵀ J M⁻¹ Jᵀ n = ‖L⁻¹ Jᵀ n‖².
+  pointJacobian(data_, link, point_in_link, point_jacobian_);
+  joint_normal_.noalias() = point_jacobian_.transpose() * normal;
+  const Eigen::MatrixXd& L = data_.mass_matrix_factor;
+  for (Eigen::Index i = 0; i < joint_normal_.size(); ++i) {
+    double s = joint_normal_(i);
+    for (Eigen::Index k = 0; k < i; ++k) s -= L(i, k) * joint_normal_(k);
+    joint_normal_(i) = s / L(i, i);
+  }
+  return 1.0 / joint_normal_.squaredNorm();
+}
+
+inline double Controller::springStiffness(const ContactFeedback& feedback, bool running) {
+  const double k_env = settings_.environment_stiffness;
+  const ContactModelSettings& cm = settings_.contact_model;
+  if (!cm.estimate_stiffness) return k_env;
+  ContactStiffnessEstimator& e = stiffness_[static_cast<size_t>(feedback.link)];
+  const Transform& placement = data_.link_placement[static_cast<size_t>(feedback.link)];
+  if (!running) {
+    // The episode's first sample says where the point was, and that it felt nothing, at the last
+    // update: an impact, whose force appears at once, is known as stiff from its first report on.
+    e.restart(placement.inverse().act(feedback.point), feedback.force.normalized());
+    forwardKinematics(*model_, previous_data_, previous_q_);
+    e.add(pointPosition(previous_data_, feedback.link, e.anchor()), Eigen::Vector3d::Zero());
+  }
+  e.add(pointPosition(data_, feedback.link, e.anchor()), feedback.force);
+  const double omega = cm.maximum_step_frequency / ocp_->settings().time_step;
+  const double highest = std::max(k_env, effectiveMass(feedback.link, e.anchor(), e.normal()) * omega * omega);
+  return e.stiffness(k_env, cm.prior_force, k_env, highest);
+}
+
 inline void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback) {
   ContactSet& set = ocp_->contacts();
   const int n = model_->nq();
   std::fill(command_.feedback_status.begin(), command_.feedback_status.end(), ContactFeedbackStatus::Accepted);
   command_.rejected_feedback = 0;
-  // Links that sent nothing are free; a link whose feedback is rejected keeps its last spring, since a
-  // faulty estimate says nothing about whether the contact has ended.
+  // Links that sent nothing are free once their spring's persistence has run out (at once in the
+  // paper); a link whose feedback is rejected keeps its last spring, since a faulty estimate says
+  // nothing about whether the contact has ended.
   std::fill(link_has_feedback_.begin(), link_has_feedback_.end(), 0);
+  mass_factor_current_ = false;
   for (const ContactFeedback& f : feedback) {
     ContactFeedbackStatus status = checkContactFeedback(*model_, data_, f, settings_.feedback_limits);
     if (status == ContactFeedbackStatus::UnknownLink) {
@@ -255,16 +351,28 @@ inline void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback)
       continue;
     }
     if (status == ContactFeedbackStatus::Accepted) {
-      if (settings_.use_contact_feedback)
-        set.set(SpringContact::fromFeedback(filtered(t, f), data_.link_placement[link], settings_.environment_stiffness));
+      if (settings_.use_contact_feedback) {
+        const bool running = set.isActive(f.link);
+        const ContactFeedback measured = filtered(t, f);
+        set.set(SpringContact::fromFeedback(measured, data_.link_placement[link], springStiffness(measured, running),
+                                            settings_.contact_model.smoothing_force));
+        felt_at_[link] = t;
+      }
     } else if (status == ContactFeedbackStatus::BelowForceThreshold) {
-      set.clear(f.link);
+      // Too weak to orient a spring: as if none was felt; a persisting spring stays (the loop below).
+      if (settings_.contact_model.persistence == 0.0) set.clear(f.link);
     } else {
       ++command_.rejected_feedback;
     }
   }
-  for (int link = 1; link <= n; ++link)
-    if (!link_has_feedback_[static_cast<size_t>(link)]) set.clear(link);
+  const double persistence = settings_.contact_model.persistence;
+  for (int link = 1; link <= n; ++link) {
+    const auto l = static_cast<size_t>(link);
+    const bool felt = link_has_feedback_[l] && command_.feedback_status[l] != ContactFeedbackStatus::BelowForceThreshold;
+    // Time that went back (a restart) ends a persistence as well.
+    const double since = t - felt_at_[l];
+    if (!felt && !(persistence > 0.0 && since >= 0.0 && since <= persistence)) set.clear(link);
+  }
   command_.active_contacts = set.size();
 }
 
@@ -324,6 +432,9 @@ inline const Command& Controller::update(double t, const Eigen::Ref<const Eigen:
   if (measured_state.size() != 2 * n || !measured_state.allFinite() || !std::isfinite(t))
     return finish(ControllerStatus::NonFiniteState);
   if (!plausible(measured_state)) return finish(ControllerStatus::StateOutOfRange);
+  if (has_accepted_state_) previous_q_ = last_accepted_q_;
+  else previous_q_ = measured_state.head(n);
+  has_accepted_state_ = true;
   last_accepted_q_ = measured_state.head(n);
   forwardKinematics(*model_, data_, measured_state.head(n));
   ingestFeedback(t, feedback);

@@ -24,7 +24,7 @@ struct ContactState {
   Eigen::Vector3d point_world = Eigen::Vector3d::Zero();  // r_c(q)
   Eigen::Vector3d force = Eigen::Vector3d::Zero();        // λ(q) = K (r_env − r_c(q)), eq. (5)
   Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian;      // 3 x n, J(q) of r_c (after derivatives)
-  Eigen::Matrix<double, 3, Eigen::Dynamic> force_dq;      // 3 x n, ∂λ/∂q = −K J, eq. (11)
+  Eigen::Matrix<double, 3, Eigen::Dynamic> force_dq;      // 3 x n, ∂λ/∂q = −K J, eq. (11) (× φ'(δ) one-sided)
 };
 
 struct NodeState {
@@ -71,6 +71,7 @@ class NodeWorkspace {
       ContactState& s = contacts_[i];
       pointJacobian(kinematics, s.contact->link, s.contact->point_in_link, s.jacobian);
       s.force_dq.noalias() = -s.contact->stiffness * s.jacobian;
+      if (s.contact->oneSided()) s.force_dq *= s.contact->forceSlope(s.point_world);
     }
     if (with_gravity_) detail::gravityPass(model, kinematics, true);
     gravity_dq_valid_ = with_gravity_;

@@ -4,8 +4,17 @@
 // (7); in the world K = R ^C K Rᵀ (8) and r_env = r̃ + R ^C r_env (9). The contact point r_c is fixed on
 // the link where it was felt and moves with forward kinematics; λ(q) = K (r_env − r_c(q)) (5) and
 // ∂λ/∂q = −K J(q) (11). Since K has rank one, sliding r_c in the contact plane leaves λ unchanged.
+//
+// One-sided form (not in the paper; its §V names the vanishing contact as future work). With
+// n = R e_z and the depth δ = nᵀ (r_env − r_c), the paper's spring is λ = n k_env δ, which pulls the link
+// back once it has left (δ < 0). The one-sided spring is λ = n k_env φ(δ) with the smooth ramp
+//     φ(δ) = ½ (δ + √(δ² + s²)),   φ'(δ) = ½ (1 + δ / √(δ² + s²)) ∈ (0, 1),
+// s = smoothing_force / k_env: φ → δ deep in contact, φ → 0 away from it, φ(0) = s/2. So
+// ∂λ/∂q = −φ'(δ) K J. r_env is placed so that the force at r̃ is still λ̃: δ̃ = φ⁻¹(|λ̃|/k_env) with
+// φ⁻¹(y) = y − s²/(4y).
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "cfmpc/ocp/contact_feedback.hpp"
 #include "cfmpc/spatial/transform.hpp"
@@ -19,14 +28,31 @@ struct SpringContact {
   double environment_stiffness = 3500.0;                        // k_env [N/m], the paper's value
   Eigen::Matrix3d stiffness = Eigen::Matrix3d::Zero();           // K = R diag(0, 0, k_env) Rᵀ
   Eigen::Vector3d environment_point = Eigen::Vector3d::Zero();   // r_env, world frame
+  double smoothing_depth = 0.0;                                  // s [m]; 0: the paper's two-sided spring
 
-  // Builds θ = {K, r_env} from accepted feedback and the link's world placement at feedback time.
+  // Builds θ = {K, r_env} from accepted feedback and the link's world placement at feedback time;
+  // `smoothing_force` k_env s [N] > 0 makes it one-sided, 0 keeps the paper's spring.
   static SpringContact fromFeedback(const ContactFeedback& feedback, const Transform& link_placement,
-                                    double environment_stiffness);
+                                    double environment_stiffness, double smoothing_force = 0.0);
 
-  // λ = K (r_env − r_c) for the contact point's current world position.
+  bool oneSided() const { return smoothing_depth > 0.0; }
+  Eigen::Vector3d normal() const { return frame_rotation.col(2); }
+  // δ = nᵀ (r_env − r_c) [m]: how far r_c is pressed past where the spring is relaxed.
+  double depth(const Eigen::Vector3d& contact_point_world) const {
+    return normal().dot(environment_point - contact_point_world);
+  }
+
+  // λ = K (r_env − r_c), or n k_env φ(δ) one-sided, for the contact point's current world position.
   Eigen::Vector3d force(const Eigen::Vector3d& contact_point_world) const {
-    return stiffness * (environment_point - contact_point_world);
+    if (!oneSided()) return stiffness * (environment_point - contact_point_world);
+    const double d = depth(contact_point_world);
+    return (environment_stiffness * 0.5 * (d + std::hypot(d, smoothing_depth))) * normal();
+  }
+  // The factor of −K J in ∂λ/∂q: 1 for the paper's spring, φ'(δ) one-sided.
+  double forceSlope(const Eigen::Vector3d& contact_point_world) const {
+    if (!oneSided()) return 1.0;
+    const double d = depth(contact_point_world);
+    return 0.5 * (1.0 + d / std::hypot(d, smoothing_depth));
   }
 };
 
@@ -43,7 +69,7 @@ inline Eigen::Matrix3d frameWithZAxis(const Eigen::Vector3d& z) {
 }
 
 inline SpringContact SpringContact::fromFeedback(const ContactFeedback& feedback, const Transform& link_placement,
-                                                 double environment_stiffness) {
+                                                 double environment_stiffness, double smoothing_force) {
   SpringContact c;
   c.link = feedback.link;
   c.point_in_link = link_placement.inverse().act(feedback.point);
@@ -52,7 +78,12 @@ inline SpringContact SpringContact::fromFeedback(const ContactFeedback& feedback
   c.environment_stiffness = environment_stiffness;
   const Eigen::Vector3d normal = c.frame_rotation.col(2);
   c.stiffness = environment_stiffness * normal * normal.transpose();
-  c.environment_point = feedback.point + normal * (magnitude / environment_stiffness);
+  double depth = magnitude / environment_stiffness;
+  if (smoothing_force > 0.0) {
+    c.smoothing_depth = smoothing_force / environment_stiffness;
+    depth -= c.smoothing_depth * c.smoothing_depth / (4.0 * depth);  // φ⁻¹(|λ̃|/k_env)
+  }
+  c.environment_point = feedback.point + normal * depth;
   return c;
 }
 

@@ -29,6 +29,22 @@ struct PhaseSummary {
   double max_human_force_N = std::numeric_limits<double>::quiet_NaN();  // NaN: no human_link
 };
 
+// The first true contact on a body link and what followed on that link. The first 50 ms are the
+// impact, which no controller can know in advance; after them the contact force is the
+// controller's doing, and a contact that has lasted 0.5 s should not be lost again.
+struct ContactOnsetSummary {
+  static constexpr double kImpactWindow = 0.05;  // [s]
+  static constexpr double kSettledAfter = 0.5;   // [s]
+  int link = 0;                                  // 0: no body contact
+  double time_s = std::numeric_limits<double>::quiet_NaN();
+  double approach_speed_m_s = std::numeric_limits<double>::quiet_NaN();  // δ̇ of the contact point at the touch
+  double impact_peak_N = 0.0;       // largest ‖λ‖ on the link within kImpactWindow of the touch
+  double max_after_impact_N = 0.0;  // largest ‖λ‖ on the link after it
+  int contacts_made = 0;            // how often the link came into contact (1: it never let go)
+  double settled_time_s = std::numeric_limits<double>::quiet_NaN();  // when a contact had first lasted kSettledAfter
+  int losses_after_settling = 0;    // contacts of the link ended after settled_time_s
+};
+
 struct ScenarioSummary {
   std::string name;
   bool contact_feedback = true;
@@ -39,6 +55,7 @@ struct ScenarioSummary {
   int max_contact_force_link = 0;  // 0: no contact
   double max_contact_force_time_s = std::numeric_limits<double>::quiet_NaN();
   double first_contact_time_s = std::numeric_limits<double>::quiet_NaN();  // first true contact on a body link
+  ContactOnsetSummary onset;
   std::vector<PhaseSummary> phases;
   int updates = 0;
   double solve_time_median_ms = 0.0, solve_time_max_ms = 0.0;

@@ -11,6 +11,8 @@
 // Built once, it does not allocate in step(); with the same seed it repeats itself exactly.
 
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -95,13 +97,21 @@ inline ContactFeedbackChannelSettings channelSettingsFor(const SimulatorSettings
 inline void checkContactStability(const ContactMaterial& material, const std::string& where, double sub_step,
                                   const SimulatorSettings& settings) {
   const double bound = semiImplicitEulerStepBound(material.stiffness, material.damping, settings.smallest_effective_mass);
-  if (sub_step > bound / settings.stability_margin)
-    throw std::invalid_argument(where + ": stiffness " + std::to_string(material.stiffness) + " N/m with damping " +
-                                std::to_string(material.damping) + " N s/m is stable on " +
-                                std::to_string(settings.smallest_effective_mass) + " kg only for sub-steps up to " +
-                                std::to_string(bound * 1e3) + " ms; the plant's sub-step " + std::to_string(sub_step * 1e3) +
-                                " ms exceeds that over the margin " + std::to_string(settings.stability_margin) +
-                                ": raise PlantSettings.sub_steps or soften the contact");
+  if (sub_step > bound / settings.stability_margin) {
+    const double period = settings.plant.control_period;
+    const double needed = std::ceil(period * settings.stability_margin / bound);
+    const auto g = [](double v) {
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", v);
+      return std::string(text);
+    };
+    throw std::invalid_argument(where + ": stiffness " + g(material.stiffness) + " N/m with damping " + g(material.damping) +
+                                " N s/m is stable on " + g(settings.smallest_effective_mass) +
+                                " kg only for sub-steps up to " + g(bound * 1e3) + " ms; the plant's sub-step " +
+                                g(sub_step * 1e3) + " ms exceeds that over the margin " + g(settings.stability_margin) +
+                                ": raise the plant's sub-steps per control period (PlantSettings::sub_steps, plant.sub_steps "
+                                "in a scenario) to at least " + g(needed) + ", or soften the contact");
+  }
 }
 
 }  // namespace detail
