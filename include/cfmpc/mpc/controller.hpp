@@ -296,12 +296,7 @@ inline double Controller::effectiveMass(int link, const Eigen::Vector3d& point_i
   // 1/m_eff = nᵀ J M⁻¹ Jᵀ n = ‖L⁻¹ Jᵀ n‖².
   pointJacobian(data_, link, point_in_link, point_jacobian_);
   joint_normal_.noalias() = point_jacobian_.transpose() * normal;
-  const Eigen::MatrixXd& L = data_.mass_matrix_factor;
-  for (Eigen::Index i = 0; i < joint_normal_.size(); ++i) {
-    double s = joint_normal_(i);
-    for (Eigen::Index k = 0; k < i; ++k) s -= L(i, k) * joint_normal_(k);
-    joint_normal_(i) = s / L(i, i);
-  }
+  detail::choleskyForwardSolveInPlace(data_.mass_matrix_factor, joint_normal_);
   return 1.0 / joint_normal_.squaredNorm();
 }
 

@@ -28,14 +28,20 @@ inline bool choleskyFactor(const Eigen::MatrixXd& M, Eigen::MatrixXd& L) {
   return true;
 }
 
-// b ← M⁻¹ b.
-inline void choleskySolveInPlace(const Eigen::MatrixXd& L, Eigen::VectorXd& b) {
+// b ← L⁻¹ b (forward substitution); bᵀ M⁻¹ b is then ‖b‖².
+inline void choleskyForwardSolveInPlace(const Eigen::MatrixXd& L, Eigen::VectorXd& b) {
   const Eigen::Index n = L.rows();
   for (Eigen::Index i = 0; i < n; ++i) {
     double s = b(i);
     for (Eigen::Index k = 0; k < i; ++k) s -= L(i, k) * b(k);
     b(i) = s / L(i, i);
   }
+}
+
+// b ← M⁻¹ b.
+inline void choleskySolveInPlace(const Eigen::MatrixXd& L, Eigen::VectorXd& b) {
+  const Eigen::Index n = L.rows();
+  choleskyForwardSolveInPlace(L, b);
   for (Eigen::Index i = n - 1; i >= 0; --i) {
     double s = b(i);
     for (Eigen::Index k = i + 1; k < n; ++k) s -= L(k, i) * b(k);
