@@ -29,45 +29,85 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(console_bridge REQUIRED)
-find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)  # RealTimeRunner's MPC thread
 
+set(cfmpc_warnings $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# cfmpc::cfmpc — everything a controller needs, and the built-in simulator: model, dynamics, the
+# robot-free OCP core, the solver, the contact OCP, the MPC, sim. Eigen and urdfdom only.
 add_library(cfmpc
-  src/model.cpp
-  src/urdf.cpp
-  src/scenario.cpp
-  src/scenario_runner.cpp
-  src/real_time_runner.cpp
+  src/model/collision_shape.cpp
+  src/model/model.cpp
+  src/model/urdf.cpp
+  src/solver/box_fddp.cpp
+  src/ocp/contact_dynamics_action.cpp
+  src/ocp/contact_ocp.cpp
+  src/mpc/controller.cpp
+  src/mpc/real_time_runner.cpp
+  src/sim/contact_feedback_channel.cpp
+  src/sim/contact_material.cpp
+  src/sim/convex_penetration.cpp
+  src/sim/human_hand.cpp
+  src/sim/obstacle.cpp
+  src/sim/penetration.cpp
+  src/sim/rigid_body_plant.cpp
+  src/sim/simulator.cpp
+  src/sim/step_stability.cpp
+  src/sim/true_contact.cpp
 )
 add_library(cfmpc::cfmpc ALIAS cfmpc)
 target_include_directories(cfmpc PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(cfmpc PUBLIC cxx_std_17)
-target_link_libraries(cfmpc PUBLIC Eigen3::Eigen Threads::Threads PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES} yaml-cpp)
-target_compile_options(cfmpc PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+target_link_libraries(cfmpc PUBLIC Eigen3::Eigen Threads::Threads PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
+target_compile_options(cfmpc PRIVATE ${cfmpc_warnings})
 set_target_properties(cfmpc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
-# The robot models ship with the package; CFMPC_MODEL_DIR lets examples find them in the build tree.
+# cfmpc::scenario — the experiment (paper §IV): scenario files (yaml-cpp), the closed-loop runner
+# over a sim::Plant, its log, metrics, summary and gnuplot plots. Above both sim/ and mpc/.
+find_package(yaml-cpp REQUIRED)
+add_library(cfmpc_scenario_library
+  src/scenario/scenario.cpp
+  src/scenario/scenario_log.cpp
+  src/scenario/scenario_metrics.cpp
+  src/scenario/scenario_plant.cpp
+  src/scenario/scenario_plots.cpp
+  src/scenario/scenario_runner.cpp
+  src/scenario/scenario_summary.cpp
+)
+add_library(cfmpc::scenario ALIAS cfmpc_scenario_library)
+set_target_properties(cfmpc_scenario_library PROPERTIES
+  OUTPUT_NAME cfmpc_scenario EXPORT_NAME scenario VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(cfmpc_scenario_library PUBLIC cfmpc::cfmpc PRIVATE yaml-cpp urdfdom::urdfdom_model)
+target_compile_options(cfmpc_scenario_library PRIVATE ${cfmpc_warnings})
+
+# The robot models and the scenario files ship with the package, in the source tree's relative
+# layout (share/cfmpc/models, share/cfmpc/examples/scenarios), so that a scenario file's relative
+# `model` path holds in both places; nothing of the source tree is compiled in.
 set(CFMPC_SOURCE_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
-# Scenario files name their URDF relative to themselves or to one of these model directories.
-target_compile_definitions(cfmpc PRIVATE
-  CFMPC_SOURCE_MODEL_DIR="${CFMPC_SOURCE_MODEL_DIR}"
-  CFMPC_INSTALLED_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cfmpc/models")
 
 # The scenario runner (paper §IV): cfmpc_scenario FILE [--no-contact-feedback] [--out DIR] [--set KEY=VALUE]...
 add_executable(cfmpc_scenario src/tools/cfmpc_scenario.cpp)
-target_link_libraries(cfmpc_scenario PRIVATE cfmpc::cfmpc)
-target_compile_options(cfmpc_scenario PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+target_link_libraries(cfmpc_scenario PRIVATE cfmpc::scenario)
+target_compile_options(cfmpc_scenario PRIVATE ${cfmpc_warnings})
+file(RELATIVE_PATH CFMPC_LIB_DIR_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(cfmpc_scenario PROPERTIES INSTALL_RPATH "$ORIGIN/${CFMPC_LIB_DIR_FROM_BIN}")
 
 install(TARGETS cfmpc_scenario RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS cfmpc EXPORT cfmpcTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+foreach(target_and_set cfmpc:cfmpcTargets cfmpc_scenario_library:cfmpcScenarioTargets)
+  string(REPLACE ":" ";" target_and_set ${target_and_set})
+  list(GET target_and_set 0 target)
+  list(GET target_and_set 1 export_set)
+  install(TARGETS ${target} EXPORT ${export_set}
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(EXPORT ${export_set} NAMESPACE cfmpc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfmpc)
+endforeach()
 install(DIRECTORY include/cfmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cfmpc/models)
-install(EXPORT cfmpcTargets NAMESPACE cfmpc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfmpc)
+install(DIRECTORY examples/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cfmpc/examples/scenarios)
 configure_package_config_file(cmake/cfmpcConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/cfmpcConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfmpc

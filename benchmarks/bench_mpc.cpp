@@ -24,8 +24,8 @@
 #include <utility>
 #include <vector>
 
-#include "cfmpc/sim/scenario.hpp"
-#include "cfmpc/sim/scenario_runner.hpp"
+#include "cfmpc/scenario/scenario.hpp"
+#include "cfmpc/scenario/scenario_runner.hpp"
 #include "model_path.hpp"
 #include "mpc_protocol.hpp"
 
@@ -151,7 +151,7 @@ void contactCounts(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_MpcUpdate)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateConverged)->Apply(contactCounts);
 
-// The scenario's closed loop (cfmpc_scenario's, the simulator as the robot), recorded once: every
+// The scenario's closed loop (cfmpc_scenario's, on the scenario's plant), recorded once: every
 // update's time, measured state and feedback, and its command.
 Recording recordScenario(const cfmpc::Scenario& scenario) {
   Recording r;

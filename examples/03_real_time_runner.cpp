@@ -20,7 +20,7 @@
 
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/mpc/real_time_runner.hpp"
-#include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/scenario/scenario.hpp"
 #include "cfmpc/sim/simulator.hpp"
 
 int main(int argc, char** argv) try {
@@ -46,7 +46,7 @@ int main(int argc, char** argv) try {
 
   const int n = model->nv();
   Eigen::VectorXd x(2 * n), u(n);
-  const cfmpc::SimulatorStep* measured = &robot.last();
+  const cfmpc::PlantStep* measured = &robot.last();
   auto deliveries = robot.feedbackChannel().deliveries();
   double peak_body_force = 0.0;
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(settings.control_period));

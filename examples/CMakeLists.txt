@@ -14,8 +14,10 @@ endfunction()
 
 cfmpc_add_example(01_dynamics)
 
+# Configured in code: the controller library alone (cfmpc::cfmpc).
 cfmpc_add_example(02_mpc_loop)
-target_compile_definitions(cfmpc_example_02_mpc_loop PRIVATE CFMPC_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
 
+# Its settings from a scenario file: the scenario layer too.
 cfmpc_add_example(03_real_time_runner)
+target_link_libraries(cfmpc_example_03_real_time_runner PRIVATE cfmpc::scenario)
 target_compile_definitions(cfmpc_example_03_real_time_runner PRIVATE CFMPC_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")

@@ -11,7 +11,7 @@ set(cfmpc_fuzz_corpus_contact_feedback feedback)
 
 function(cfmpc_fuzz_target_setup target)
   # urdfdom directly too: fuzz_urdf.cpp asks it whether it accepts a file (see there).
-  target_link_libraries(${target} PRIVATE cfmpc::cfmpc urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
+  target_link_libraries(${target} PRIVATE cfmpc::scenario cfmpc::cfmpc urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
   target_compile_definitions(${target} PRIVATE CFMPC_FUZZ_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
   target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 endfunction()
@@ -24,6 +24,7 @@ if(CFMPC_BUILD_FUZZERS)
   endif()
   # Coverage instrumentation in the library too: the loaders' branches are what the fuzzer explores.
   target_compile_options(cfmpc PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(cfmpc_scenario_library PRIVATE -fsanitize=fuzzer-no-link)
   foreach(name IN LISTS cfmpc_fuzz_targets)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     cfmpc_fuzz_target_setup(fuzz_${name})

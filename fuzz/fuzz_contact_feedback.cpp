@@ -19,7 +19,7 @@
 
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/model/urdf.hpp"
-#include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/scenario/scenario.hpp"
 #include "invariant.hpp"
 
 namespace {

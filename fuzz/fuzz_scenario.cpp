@@ -3,8 +3,9 @@
 // refused with std::invalid_argument whose message starts with the source name (scenario.hpp). A
 // crash, undefined behaviour, a leak or any other exception is a bug.
 //
-// The source stands in examples/scenarios/, so that `model: lwr4plus.urdf` resolves as in the
-// shipped files; a fuzzed `model` can name any path, which the loader must refuse or read boundedly.
+// The source stands in examples/scenarios/, so that the corpus's `model: ../../models/lwr4plus.urdf`
+// resolves as in the shipped files; a fuzzed `model` can name any path, which the loader must refuse
+// or read boundedly.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/scenario/scenario.hpp"
 #include "invariant.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {

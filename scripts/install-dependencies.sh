@@ -1,16 +1,22 @@
 #!/usr/bin/env bash
-# Debian 12 packages that cfmpc builds, tests and plots with (clang and its libFuzzer runtime for
-# scripts/run-fuzzers.sh). Run as root (or with sudo).
+# The Debian 12 packages cfmpc needs. Run as root (or with sudo).
+#
+#   scripts/install-dependencies.sh main   what the main job needs: build the library and
+#                                           cfmpc_scenario, run a scenario and plot it
+#   scripts/install-dependencies.sh        (or `all`) that, and what the tests need: GoogleTest and
+#                                           Google Benchmark, the reference implementations (Orocos
+#                                           KDL, MuJoCo), clang and its libFuzzer runtime
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
+what=${1:-all}
+main_packages=(build-essential cmake libeigen3-dev liburdfdom-dev libconsole-bridge-dev libyaml-cpp-dev gnuplot-nox)
+test_packages=(libgtest-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev libqhull-dev clang libclang-rt-14-dev)
+case "$what" in
+  main) packages=("${main_packages[@]}") ;;
+  all) packages=("${main_packages[@]}" "${test_packages[@]}") ;;
+  *) echo "install-dependencies.sh: unknown set '$what', expected main or all" >&2; exit 2 ;;
+esac
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO="sudo"
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends \
-  build-essential cmake \
-  libeigen3-dev liburdfdom-dev libconsole-bridge-dev \
-  libgtest-dev libbenchmark-dev \
-  liborocos-kdl-dev libmujoco-dev libqhull-dev \
-  libyaml-cpp-dev gnuplot-nox \
-  clang libclang-rt-14-dev \
-  > /dev/null
+$SUDO apt-get install -y -qq --no-install-recommends "${packages[@]}" > /dev/null

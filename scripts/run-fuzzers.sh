@@ -1,17 +1,27 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets of fuzz/ with Clang, AddressSanitizer and UBSan in build-fuzz/, and runs
-# each for SECONDS (default 60) on a copy of its seed corpus. Fails if any target finds a crash, an
-# invariant violation, a leak or a timeout; the input is left in build-fuzz/findings/<target>/.
-#   scripts/run-fuzzers.sh [SECONDS]
+# Builds the libFuzzer targets of fuzz/ with Clang, AddressSanitizer and UBSan, and runs each for
+# SECONDS (default 60) on a copy of its seed corpus. Fails if any target finds a crash, an invariant
+# violation, a leak or a timeout; the input is left in BUILD_DIR/findings/<target>/.
+#
+#   scripts/run-fuzzers.sh [SECONDS] [BUILD_DIR]
+#
+# BUILD_DIR (default build-fuzz) is configured for the fuzzers if it has no CMake cache yet; an
+# existing one must have been configured with CFMPC_BUILD_FUZZERS=ON (scripts/test-sanitized.sh's
+# is: CI builds the instrumented library once for both).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
-build=build-fuzz
-# -O1 without -g, as scripts/test-sanitized.sh: instrumented Eigen code compiles slowly, and the
-# fuzzer needs coverage, not line numbers (rebuild with -g to debug a finding).
-CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1" \
-  -DCFMPC_BUILD_FUZZERS=ON -DCFMPC_SANITIZE=address,undefined \
-  -DCFMPC_BUILD_TESTS=OFF -DCFMPC_BUILD_BENCHMARKS=OFF -DCFMPC_BUILD_EXAMPLES=OFF > /dev/null
+build="${2:-build-fuzz}"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  # -O1 without -g, as scripts/test-sanitized.sh: instrumented Eigen code compiles slowly, and the
+  # fuzzer needs coverage, not line numbers (rebuild with -g to debug a finding).
+  CC=clang CXX=clang++ cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1" \
+    -DCFMPC_BUILD_FUZZERS=ON -DCFMPC_SANITIZE=address,undefined \
+    -DCFMPC_BUILD_TESTS=OFF -DCFMPC_BUILD_BENCHMARKS=OFF -DCFMPC_BUILD_EXAMPLES=OFF > /dev/null
+elif ! grep -q '^CFMPC_BUILD_FUZZERS:BOOL=ON' "$build/CMakeCache.txt"; then
+  echo "run-fuzzers.sh: $build was configured without CFMPC_BUILD_FUZZERS=ON; remove it or name another" >&2
+  exit 2
+fi
 cmake --build "$build" -j2 --target cfmpc_fuzzers
 
 status=0

@@ -5,11 +5,19 @@
 #
 #   scripts/test-sanitized.sh [BUILD_DIR]      (default: build-asan; reused if it exists)
 #
-# Environment: JOBS (default 2) for the build and for ctest.
+# Environment: JOBS (default 2) for the build and for ctest; FUZZ_SECONDS (default 0): when > 0,
+# the libFuzzer targets are then run that long each (scripts/run-fuzzers.sh) on the same
+# instrumented build. Clang builds it (libFuzzer needs it), so the library is instrumented once for
+# the sanitized tests and the fuzzers; CI runs both that way.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${1:-build-asan}
 jobs=${JOBS:-2}
+fuzz_seconds=${FUZZ_SECONDS:-0}
+if [ -f "$build_dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.*clang' "$build_dir/CMakeCache.txt"; then
+  echo "test-sanitized.sh: $build_dir was configured with another compiler than Clang; remove it or name another" >&2
+  exit 2
+fi
 
 # The inputs from outside (URDF and scenario loaders, the fuzz corpora and regressions, the scenario
 # binary on good and bad files) and the real-time path (solver, box-QP, node model with contacts,
@@ -21,7 +29,7 @@ test_binaries=(
   cfmpc_solver_box_qp_test cfmpc_solver_box_fddp_test test_contact_dynamics_action
   test_controller_faults test_controller_eigen_no_malloc test_real_time_runner test_sim_simulator
 )
-other_targets=(fuzz_replay_urdf fuzz_replay_scenario fuzz_replay_contact_feedback cfmpc_scenario)
+other_targets=(fuzz_replay_urdf fuzz_replay_scenario fuzz_replay_contact_feedback cfmpc_scenario cfmpc_fuzzers)
 all_targets="$(IFS=';'; echo "${test_binaries[*]};${other_targets[*]}")"
 
 # -O1 without -g: an instrumented translation unit of this code base compiles about 2x slower than
@@ -29,8 +37,8 @@ all_targets="$(IFS=';'; echo "${test_binaries[*]};${other_targets[*]}")"
 # Release), and reports still name the functions. No -DNDEBUG: assert() and Eigen's index and size
 # assertions stay on; they catch out-of-range accesses inside fixed-size Eigen objects, which ASan
 # cannot see (they stay inside one object).
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1" \
-  -DCFMPC_SANITIZE=address,undefined -DCFMPC_BUILD_BENCHMARKS=OFF -DCFMPC_BUILD_EXAMPLES=OFF \
+CC=clang CXX=clang++ cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1" \
+  -DCFMPC_SANITIZE=address,undefined -DCFMPC_BUILD_FUZZERS=ON -DCFMPC_BUILD_BENCHMARKS=OFF -DCFMPC_BUILD_EXAMPLES=OFF \
   "-DCFMPC_SANITIZED_TARGETS=$all_targets" > /dev/null
 
 # Reports go to files as well as failing the process: a test that expects its binary to fail
@@ -53,6 +61,13 @@ for name in "${test_binaries[@]}"; do
 done
 echo "== fuzz replays and the scenario binary"
 ctest --test-dir "$build_dir" --output-on-failure -j"$jobs" -R '^(FuzzReplay|ScenarioBinary)\.' || status=1
+if [ "$fuzz_seconds" -gt 0 ]; then
+  echo "== the fuzzers, ${fuzz_seconds} s each"
+  # With libFuzzer's own reporting, as scripts/run-fuzzers.sh runs them alone: a finding fails the
+  # run and leaves its input; the log_path above would also turn the warnings that urdfdom's
+  # messages cause (it passes text from the file to console_bridge as a printf format) into reports.
+  env -u ASAN_OPTIONS -u UBSAN_OPTIONS bash scripts/run-fuzzers.sh "$fuzz_seconds" "$build_dir" || status=1
+fi
 
 if compgen -G "$reports/*" > /dev/null; then
   echo "test-sanitized.sh: sanitizer reports:" >&2

@@ -43,10 +43,17 @@ function(cfmpc_add_counting_test name)
   endif()
 endfunction()
 
+# The layers of docs/ARCHITECTURE.md: no include from a lower layer into a higher one, none between
+# sim/ and mpc/; and the check itself catches planted violations.
+add_test(NAME IncludeLayers.FollowTheArchitecture
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME IncludeLayers.CatchPlantedViolations
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.sh --self-test)
+set_tests_properties(IncludeLayers.FollowTheArchitecture IncludeLayers.CatchPlantedViolations PROPERTIES LABELS layers)
+
 add_subdirectory(model)
 add_subdirectory(dynamics)
 add_subdirectory(install)
-add_subdirectory(action)
 add_subdirectory(ocp)
 add_subdirectory(solver)
 add_subdirectory(sim)

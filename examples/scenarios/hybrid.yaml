@@ -19,7 +19,7 @@
 # at x = 0.595 m, pushes the end effector back along −x, so pressing with 20 N (the paper's 20 N at
 # the end effector) is λ_des = (−20, 0, 0) with A_d = diag(1, 0, 0).
 name: hybrid
-model: lwr4plus.urdf
+model: ../../models/lwr4plus.urdf
 duration: 40.0
 initial_q: [0.0, -0.3, 0.0, 1.6, 0.0, 0.3, 0.0]   # flange at (0.5652, 0, 0.5643) m, its z axis along +x
 

@@ -10,7 +10,7 @@
 #
 # Figures: max_contact_force_N is the largest true |λ| on metrics.body_links (all seven links).
 name: obstacle
-model: lwr4plus.urdf            # relative to this file, else to the models directory
+model: ../../models/lwr4plus.urdf  # relative to this file
 duration: 14.0                  # [s]
 initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]   # [rad]; flange at (0.588, 0, 0.533) m
 

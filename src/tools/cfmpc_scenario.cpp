@@ -1,15 +1,15 @@
 // cfmpc_scenario FILE [--no-contact-feedback] [--out DIR] [--set KEY=VALUE]...
-// Runs a scenario file in closed loop with the built-in simulator, writes log.csv, summary.json and
-// plots into DIR (default ./out/<scenario name>, or ./out/<scenario name>_no_feedback), and prints
-// the summary. Exit code 1 with the error on bad input.
+// Runs a scenario file in closed loop on its plant (makePlant: the built-in simulator), writes
+// log.csv, summary.json and plots into DIR (default ./out/<scenario name>, or
+// ./out/<scenario name>_no_feedback), and prints the summary. Exit code 1 with the error on bad input.
 
 #include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "cfmpc/sim/scenario.hpp"
-#include "cfmpc/sim/scenario_runner.hpp"
+#include "cfmpc/scenario/scenario.hpp"
+#include "cfmpc/scenario/scenario_runner.hpp"
 
 namespace {
 

@@ -47,13 +47,34 @@ if(NOT at EQUAL 0)
   message(FATAL_ERROR "install test: the consumer found cfmpc at '${cfmpc_dir}', not under '${real_prefix}'")
 endif()
 
-run_step("build the consumer" ${CMAKE_COMMAND} --build ${consumer_build} --config ${CONFIG})
+run_step("build the consumer" ${CMAKE_COMMAND} --build ${consumer_build} --config ${CONFIG} --verbose)
+# A controller-only consumer must not see the scenario layer's dependency: no yaml-cpp on its
+# compile or link lines (the verbose build prints them).
+string(TOLOWER "${step_output}" build_lines)
+if(build_lines MATCHES "yaml")
+  message(FATAL_ERROR "install test: yaml-cpp appears on the controller-only consumer's build lines:\n${step_output}")
+endif()
+if(NOT build_lines MATCHES "libcfmpc")
+  message(FATAL_ERROR "install test: the verbose build printed no link line naming libcfmpc:\n${step_output}")
+endif()
 
 find_program(app NAMES app PATHS ${consumer_build} ${consumer_build}/${CONFIG} NO_DEFAULT_PATH)
 if(NOT app)
   message(FATAL_ERROR "install test: the consumer's executable is not in ${consumer_build}")
 endif()
 run_step("run the consumer" ${app})
-if(NOT step_output MATCHES "cfmpc consumer: g\\(q0\\) = ")
-  message(FATAL_ERROR "install test: the consumer printed no gravity torques")
+if(NOT step_output MATCHES "cfmpc consumer: g\\(q0\\) = .*cfmpc consumer: u0 = ")
+  message(FATAL_ERROR "install test: the consumer printed no gravity torques and MPC command")
+endif()
+
+# The installed runner on the installed scenario file: its relative `model` path must hold in the
+# installed layout (share/cfmpc/examples/scenarios -> share/cfmpc/models), no source path needed.
+find_program(runner NAMES cfmpc_scenario PATHS ${prefix}/bin NO_DEFAULT_PATH)
+file(GLOB_RECURSE installed_scenario ${prefix}/share/cfmpc/examples/scenarios/obstacle.yaml)
+if(NOT runner OR NOT installed_scenario)
+  message(FATAL_ERROR "install test: bin/cfmpc_scenario or share/cfmpc/examples/scenarios/obstacle.yaml is not installed")
+endif()
+run_step("run the installed scenario" ${runner} ${installed_scenario} --no-plots --set duration=0.2 --out ${WORK_DIR}/obstacle)
+if(NOT EXISTS ${WORK_DIR}/obstacle/summary.json)
+  message(FATAL_ERROR "install test: the installed runner wrote no summary.json")
 endif()

@@ -5,8 +5,10 @@ target_include_directories(test_controller PRIVATE ${PROJECT_SOURCE_DIR}/benchma
 
 # The real-time runner; scripts/test-tsan.sh runs it under ThreadSanitizer. Where allocations cannot
 # be counted (see tests/CMakeLists.txt) its allocation test is skipped; under a sanitizer, which slows
-# the solve many times over, its closed-loop tests allow older solutions.
+# the solve many times over, its closed-loop tests allow older solutions. Its closed loops run the
+# scenario files (cfmpc::scenario).
 cfmpc_add_counting_test(test_real_time_runner test_real_time_runner.cpp)
+target_link_libraries(test_real_time_runner PRIVATE cfmpc::scenario)
 target_compile_definitions(test_real_time_runner PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 if(CFMPC_SANITIZE)
   target_compile_definitions(test_real_time_runner PRIVATE CFMPC_SANITIZED)

@@ -11,6 +11,7 @@
 #include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "mpc_protocol.hpp"
+#include "cfmpc/model/effort_limits.hpp"
 #include "cfmpc/mpc/controller.hpp"
 #include "support/count_allocations.hpp"
 
@@ -82,7 +83,9 @@ TEST(Controller, NonFiniteStateGivesGravityCompensationThenRecovers) {
   EXPECT_EQ(c.status, ControllerStatus::NonFiniteState);
   Data d(*loop.model);
   const Eigen::VectorXd g = gravityTorque(*loop.model, d, loop.x.head(7));
-  EXPECT_TRUE(c.torque.isApprox(g.cwiseMax(-loop.model->effortLimit()).cwiseMin(loop.model->effortLimit())));
+  Eigen::VectorXd clamped_g(loop.model->nv());
+  clampToEffortLimits(*loop.model, g, clamped_g);
+  EXPECT_TRUE(c.torque.isApprox(clamped_g));
   EXPECT_TRUE(c.feedback_gain.isZero(0.0));
   EXPECT_EQ(loop.controller->update(2e-3, loop.x, {}).status, ControllerStatus::Ok);
 }
@@ -340,7 +343,7 @@ TEST(Controller, UpdateAllocatesNothing) {
       for (int i = 1; i < 60; ++i) {
         const auto& feedback = sets[static_cast<size_t>(i % 4)];
         const Command& c = controller.update(1e-3 * i, i == 30 ? bad : loop.x, feedback);
-        controller.feedbackPolicy(c, loop.x, u);
+        controller.computePolicyTorque(c, loop.x, u);
       }
       allocations = counter.count();
     }

@@ -3,8 +3,8 @@
 // EIGEN_RUNTIME_NO_MALLOC, so every Eigen heap allocation checks set_is_malloc_allowed(). That check
 // is an eigen_assert, compiled out under NDEBUG (Release), so eigen_assert is redirected to a
 // counter before Eigen is included (support/eigen_assert_counter.hpp, shared with
-// tests/solver/eigen_no_malloc_test.cpp). It also turns on Eigen's size and index checks for every
-// update: a dimension mismatch anywhere in the controller, the OCP or the solver counts too.
+// tests/solver/test_box_fddp_eigen_no_malloc.cpp). It also turns on Eigen's size and index checks for
+// every update: a dimension mismatch anywhere in the controller, the OCP or the solver counts too.
 
 #include "support/eigen_assert_counter.hpp"  // first: it redefines eigen_assert
 
@@ -39,7 +39,7 @@ TEST(ControllerEigenNoMalloc, EveryUpdateAllocatesNothingPerEigen) {
     cfmpc_test::eigen_assertion_failures = 0;
     Eigen::internal::set_is_malloc_allowed(false);
     const Command& command = rig.controller->update(1e-3 * i, step.state, step.feedback);
-    rig.controller->feedbackPolicy(command, step.state, u);
+    rig.controller->computePolicyTorque(command, step.state, u);
     Eigen::internal::set_is_malloc_allowed(true);
     EXPECT_EQ(cfmpc_test::eigen_assertion_failures.load(), 0) << "update " << i << " (" << step.what << ")";
     EXPECT_EQ(command.status, step.expected_status) << "update " << i << " (" << step.what << ")";

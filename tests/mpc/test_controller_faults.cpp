@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "controller_cases.hpp"
+#include "cfmpc/model/effort_limits.hpp"
 
 namespace cfmpc::test {
 namespace {
@@ -42,7 +43,9 @@ std::vector<ContactFeedback> goodFeedback(ControllerRig& rig) { return {rig.feed
 
 Eigen::VectorXd clampedGravity(const Model& model, const Eigen::VectorXd& q) {
   Data d(model);
-  return gravityTorque(model, d, q).cwiseMax(-model.effortLimit()).cwiseMin(model.effortLimit());
+  Eigen::VectorXd torque(model.nv());
+  clampToEffortLimits(model, gravityTorque(model, d, q), torque);
+  return torque;
 }
 
 std::string feedbackStatusText(const Command& c) {

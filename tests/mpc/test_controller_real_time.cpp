@@ -45,7 +45,7 @@ TEST(ControllerRealTime, EveryUpdateAllocatesNothingAndThrowsNothing) {
       CountAllocations counter;
       try {
         command = &rig.controller->update(1e-3 * i, step.state, step.feedback);
-        rig.controller->feedbackPolicy(*command, step.state, u);
+        rig.controller->computePolicyTorque(*command, step.state, u);
       } catch (...) {
         threw = true;
       }

@@ -18,10 +18,11 @@
 #include <vector>
 
 #include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/model/effort_limits.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/mpc/latest_value.hpp"
 #include "cfmpc/mpc/real_time_runner.hpp"
-#include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/scenario/scenario.hpp"
 #include "cfmpc/sim/simulator.hpp"
 #ifndef CFMPC_TEST_NO_ALLOCATION_COUNTING
 #include "support/count_allocations.hpp"
@@ -112,7 +113,9 @@ struct Fixture {
     return x;
   }
   Eigen::VectorXd clampedGravity(const Eigen::VectorXd& q) {
-    return gravityTorque(*model, data, q).cwiseMax(-model->effortLimit()).cwiseMin(model->effortLimit());
+    Eigen::VectorXd torque(model->nv());
+    clampToEffortLimits(*model, gravityTorque(*model, data, q), torque);
+    return torque;
   }
 
   // Holds x at t = 0 (ticks 1 ms apart) until the first usable solution; false if none within a
@@ -184,9 +187,8 @@ TEST(RealTimeRunner, AppliesTheSolutionPolicyAndDropsItWhenStale) {
   Eigen::VectorXd moved = x;
   moved.tail(n).setConstant(0.05);
   ASSERT_EQ(f.runner.control(solution.time + 0.001, moved, torque), ControlStatus::Solution);
-  const Eigen::VectorXd expected = (solution.torque + solution.feedback_gain * (moved - solution.state))
-                                       .cwiseMax(-f.model->effortLimit())
-                                       .cwiseMin(f.model->effortLimit());
+  Eigen::VectorXd expected(f.model->nv());
+  clampToEffortLimits(*f.model, solution.torque + solution.feedback_gain * (moved - solution.state), expected);
   EXPECT_TRUE(torque.isApprox(expected, 1e-12));
   EXPECT_GT(solution.feedback_gain.norm(), 0.0) << "K₀ must take part";
 
@@ -267,7 +269,7 @@ ClosedLoop runClosedLoop(const RealTimeRunnerSettings& settings) {
   const double period = f.scenario.simulator.plant.control_period;
   const long ticks = std::lround(f.scenario.duration / period);
   Eigen::VectorXd x(2 * n), torque(n);
-  const SimulatorStep* step = &simulator.last();
+  const PlantStep* step = &simulator.last();
   bool solving = false;
   f.runner.start();
   auto next = Clock::now();

@@ -1,3 +1,4 @@
+cfmpc_add_test(test_contact_dynamics_action test_contact_dynamics_action.cpp)
 cfmpc_add_test(test_so3 test_so3.cpp)
 cfmpc_add_test(test_costs test_costs.cpp)
 

@@ -23,7 +23,7 @@
 
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/model/urdf.hpp"
-#include "cfmpc/ocp/contact_feedback.hpp"
+#include "cfmpc/ocp/contact_feedback_check.hpp"
 #include "cfmpc/ocp/contact_set.hpp"
 #include "cfmpc/ocp/costs/contact_force_barrier_cost.hpp"
 #include "cfmpc/ocp/costs/contact_force_regulation_cost.hpp"
@@ -219,7 +219,7 @@ class CaseNode {
   RandomStates states;
   std::mt19937 rng;
   ContactSet contacts;
-  NodeWorkspace workspace;
+  NodeStateEvaluator workspace;
   Data feedback_kinematics;
   Eigen::VectorXd q, v, u;
 };

@@ -300,7 +300,7 @@ TEST(SpringContact, ReproducesTheFeedbackAtTheFeedbackConfiguration) {
   test::RandomStates states(model, 31);
   std::mt19937 rng(32);
   Data kinematics(model);
-  NodeWorkspace workspace(model, false);
+  NodeStateEvaluator workspace(model, false);
   for (int s = 0; s < 20; ++s) {
     const Eigen::VectorXd q = states.configuration();
     forwardKinematics(model, kinematics, q);
@@ -334,7 +334,7 @@ TEST(SpringContact, TangentialDisplacementLeavesTheForceUnchanged) {
   test::RandomStates states(model, 41);
   std::mt19937 rng(42);
   Data kinematics(model);
-  NodeWorkspace workspace(model, false);
+  NodeStateEvaluator workspace(model, false);
   for (int s = 0; s < 20; ++s) {
     const Eigen::VectorXd q = states.configuration();
     forwardKinematics(model, kinematics, q);
@@ -389,7 +389,7 @@ TEST(FrameOrientation, ResidualIsLogOfFrameTransposeTimesTarget) {
   FrameOrientationCost cost(model, 1.0);
   test::RandomStates states(model, 51);
   Data kinematics(model);
-  NodeWorkspace workspace(model, false);
+  NodeStateEvaluator workspace(model, false);
   const ContactSet contacts(model.nq());
   const auto data = cost.createData(model, model.nv());
   const Eigen::Vector3d w(0.3, -1.1, 0.7);
@@ -412,7 +412,7 @@ TEST(ControlCost, IsNaNWithoutControlOrWithoutGravityTorque) {
   EXPECT_TRUE(gravity.needsGravityTorque());
   EXPECT_FALSE(constant.needsGravityTorque());
   EXPECT_TRUE(constant.usesControl() && gravity.usesControl());
-  NodeWorkspace workspace(model, false);
+  NodeStateEvaluator workspace(model, false);
   const ContactSet contacts(model.nq());
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(7), v = q, u = q;
   workspace.evaluate(model, contacts, q, false);
@@ -433,7 +433,7 @@ TEST(StateLimits, FromModelLimitsKeepsInfiniteLimits) {
   }
   EXPECT_DOUBLE_EQ(cost.upper()(0), 2.8 - 0.05);
   EXPECT_DOUBLE_EQ(cost.lower()(n + 1), -0.9 * 2.5);
-  NodeWorkspace workspace(model, false);
+  NodeStateEvaluator workspace(model, false);
   const ContactSet contacts(model.nq());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), v = Eigen::VectorXd::Zero(n);
   q(1) = 1e6;

@@ -1,8 +1,9 @@
 #pragma once
 // A soak of the hybrid scenario (issue 7, item 7): examples/scenarios/hybrid.yaml, its wall contact
 // and its circle laps repeated for as long as asked, lock-step, with random human presses on random
-// links, watched every control period through RunOptions::observer. Used by test_soak.cpp (short)
-// and by cfmpc_soak (soak_main.cpp, the full 10 minutes).
+// links, on the scenario's plant (makePlant) through the Plant interface, watched every control
+// period through RunOptions::observer. Used by test_soak.cpp (short) and by cfmpc_soak
+// (soak_main.cpp, the full 10 minutes).
 //
 // The presses (fixed seed): one every 8–20 s (start to start), on a link drawn from 2..6, 1–4 s long,
 // by a hand like hybrid.yaml's (a 5 cm sphere of 1000 N/m, 10 N s/m) coming along a random direction
@@ -24,6 +25,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <random>
 #include <stdexcept>
@@ -32,8 +34,9 @@
 
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/model/urdf.hpp"
-#include "cfmpc/sim/scenario.hpp"
-#include "cfmpc/sim/scenario_runner.hpp"
+#include "cfmpc/scenario/scenario.hpp"
+#include "cfmpc/scenario/scenario_plant.hpp"
+#include "cfmpc/scenario/scenario_runner.hpp"
 
 namespace cfmpc::soak {
 
@@ -249,7 +252,8 @@ inline SoakReport runSoak(const SoakOptions& options) {
     }
   };
   const auto wall = std::chrono::steady_clock::now();
-  report.summary = runScenario(scenario, run);
+  const std::unique_ptr<Plant> plant = makePlant(scenario, model);
+  report.summary = runScenario(scenario, *plant, run);
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   report.simulated = report.summary.duration;
   return report;

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <iostream>
 
-#include "cfmpc/sim/scenario.hpp"
-#include "cfmpc/sim/scenario_runner.hpp"
+#include "cfmpc/scenario/scenario.hpp"
+#include "cfmpc/scenario/scenario_runner.hpp"
 
 namespace cfmpc {
 namespace {
@@ -17,7 +17,7 @@ namespace {
 const std::string kObstacle = CFMPC_SCENARIO_DIR "/obstacle.yaml";
 const std::string kHybrid = CFMPC_SCENARIO_DIR "/hybrid.yaml";
 
-// Scenario 1 in 7 s: the line to the unreachable target takes 4 s instead of 8; contact at ≈ 3 s.
+// Scenario 1 in 7 s: the line to the unreachable target takes 4 s instead of 8, so contact comes earlier.
 std::vector<std::string> shortObstacle() {
   return {"duration=7.0", "reference.segments.1.end=5.0", "reference.segments.2.start=5.0",
           "reference.segments.2.end=7.0"};
@@ -117,12 +117,12 @@ TEST(ScenarioFigures, HybridWithoutFeedbackDoesNotRegulateTheForce) {
 namespace cfmpc {
 namespace {
 
-// Rigid obstacles (README.md, "Rigid obstacles"): the obstacle scenario stopped 3 s after its contact
-// (at 5.12 s; the approach as in the file, 14 mm/s at the touch) on boxes of 1e4, 1e6 and 1e7 N/m with
-// the box's damping ratio as shipped (d ∝ √k: 50 N s/m at 1e4), the plant sub-stepped as each needs.
-// After the 50 ms of the impact the link's force stays within λ_max + 10 %; every update is Ok; the
-// contact, once it has lasted 0.5 s, is not lost again. (The 4 s approach of shortObstacle arrives at
-// 22 mm/s: at 1e7 N/m its impact is 262 N and the force after it 35 N, docs/notes/rigid-contacts.md.)
+// Rigid obstacles (README.md, "Rigid obstacles"): the obstacle scenario stopped about 3 s after its
+// contact (the approach as in the file) on boxes of 1e4, 1e6 and 1e7 N/m with the box's damping ratio
+// as shipped (d ∝ √k: 50 N s/m at 1e4), the plant sub-stepped as each needs. After the 50 ms of the
+// impact the link's force stays within λ_max + 10 %; every update is Ok; the contact, once it has
+// lasted 0.5 s, is not lost again. (The faster 4 s approach of shortObstacle does not stay within it
+// at 1e7 N/m: docs/notes/rigid-contacts.md has the figures.)
 struct RigidCase {
   const char* name;
   double stiffness, damping;

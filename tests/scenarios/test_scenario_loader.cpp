@@ -6,14 +6,16 @@
 #include <fstream>
 #include <string>
 
-#include "cfmpc/sim/scenario.hpp"
+#include "cfmpc/scenario/scenario.hpp"
 
 namespace cfmpc {
 namespace {
 
+// The valid file's model line: absolute, since the file is written to a temporary directory.
+constexpr const char* kModelLine = "model: " CFMPC_MODEL_DIR "/lwr4plus.urdf";
+
 // A small valid scenario; the error cases each change one line of it.
-const std::string kValid = R"(name: small
-model: lwr4plus.urdf
+const std::string kValid = std::string("name: small\n") + kModelLine + R"(
 duration: 1.0
 initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]
 controller:
@@ -55,7 +57,6 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return at == std::string::npos ? text : text.replace(at, from.size(), to);
 }
 
-// The model sits in the models directory, not beside the temporary file: the fallback is used.
 TEST(ScenarioLoader, ReadsAValidFile) {
   const Scenario s = loadScenario(writeFile("valid", kValid));
   EXPECT_EQ(s.name, "small");
@@ -75,7 +76,7 @@ TEST(ScenarioLoader, OverridesChangeTheTreeBeforeConversion) {
                                          "controller.warm_start=previous_solution",
                                          "controller.running.posture=0.5",
                                          "controller.force_direction_time_constant=0.05"});
-  EXPECT_DOUBLE_EQ(s.obstacles[0].center.x(), 0.45);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].solid.placement.translation.x(), 0.45);
   EXPECT_EQ(s.controller.ocp.barrier.form, ForceBarrierForm::Paper);
   EXPECT_EQ(s.controller.ocp.horizon, 8);
   EXPECT_EQ(s.controller.ocp.barrier.links, std::vector<int>{3});
@@ -119,8 +120,8 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"duration_above_bound", "duration: 1.0", "duration: 1.0e9", "duration", "expected a duration <= 3600"},
         ErrorCase{"zero_duration", "duration: 1.0", "duration: 0", "duration", "expected a finite number > 0 s"},
         ErrorCase{"infinite_duration", "duration: 1.0", "duration: .inf", "duration", "expected a finite number > 0 s"},
-        ErrorCase{"missing_model", "model: lwr4plus.urdf", "model: nowhere.urdf", "model", "expected a readable URDF file"},
-        ErrorCase{"model_is_a_device", "model: lwr4plus.urdf", "model: /dev/zero", "model", "expected a readable URDF file"},
+        ErrorCase{"missing_model", kModelLine, "model: nowhere.urdf", "model", "expected a readable URDF file"},
+        ErrorCase{"model_is_a_device", kModelLine, "model: /dev/zero", "model", "expected a readable URDF file"},
         ErrorCase{"initial_q_of_wrong_size", "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]", "initial_q: [0.0, 0.1]",
                   "initial_q", "expected a list of 7 finite numbers rad"},
         ErrorCase{"initial_q_outside_the_limits", "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]",
@@ -204,7 +205,7 @@ TEST(ScenarioLoader, OverrideErrorsNameTheKey) {
 
 // The controller's default end-effector frame is the LWR's; another model must name its own.
 TEST(ScenarioLoader, DefaultEndEffectorFrameMissingFromTheModel) {
-  std::string text = replaced(kValid, "model: lwr4plus.urdf", "model: " CFMPC_TEST_MODEL_DIR "/test_chain.urdf");
+  std::string text = replaced(kValid, kModelLine, "model: " CFMPC_TEST_MODEL_DIR "/test_chain.urdf");
   text = replaced(text, "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]", "initial_q: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
   const std::string path = writeFile("default_frame", text);
   try {
@@ -223,7 +224,7 @@ TEST(ScenarioLoader, DefaultEndEffectorFrameMissingFromTheModel) {
 TEST(ScenarioLoader, BadUrdfModelGivesTheUrdfMessage) {
   const std::string urdf = ::testing::TempDir() + "/cfmpc_bad_model.urdf";
   std::ofstream(urdf) << "<robot name=\"x\"><link name=\"a\"></robot";
-  const std::string path = writeFile("bad_model", replaced(kValid, "model: lwr4plus.urdf", "model: " + urdf));
+  const std::string path = writeFile("bad_model", replaced(kValid, kModelLine, "model: " + urdf));
   try {
     loadScenario(path);
     FAIL();
@@ -244,6 +245,21 @@ TEST(ScenarioLoader, FromStringNamesTheSource) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_EQ(std::string(e.what()).rfind("inline.yaml: key 'controller.horizon': expected an integer in 1..1000, got '-5'", 0), 0u)
+        << e.what();
+  }
+}
+
+// A relative `model` is resolved in the scenario file's directory, and only there.
+TEST(ScenarioLoader, RelativeModelIsResolvedInTheFilesDirectory) {
+  const std::string text = replaced(kValid, kModelLine, "model: ../../models/lwr4plus.urdf");
+  EXPECT_EQ(loadScenarioFromString(text, CFMPC_SCENARIO_DIR "/inline.yaml").model_path,
+            CFMPC_SCENARIO_DIR "/../../models/lwr4plus.urdf");
+  try {
+    loadScenarioFromString(text, "/nonexistent/inline.yaml");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("/nonexistent/inline.yaml: key 'model': expected a readable URDF file (looked in "
+                                          "/nonexistent/../../models/lwr4plus.urdf)", 0), 0u)
         << e.what();
   }
 }

@@ -1,5 +1,6 @@
 // The soak (soak.hpp) for a simulated minute: the short version of `cfmpc_soak --minutes 10`, with
-// the same checks. With seed 1: 3 presses (links 5, 3, 4; the one on link 5 misses, see checkSoak); RSS sampled every 5 s from 20 s on.
+// the same checks, with seed 1 (docs/notes/soak.md has its presses and figures); RSS sampled every 5 s
+// from 20 s on.
 
 #include <gtest/gtest.h>
 

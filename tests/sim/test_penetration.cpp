@@ -25,6 +25,11 @@ constexpr double kWitness = 2e-5;  // [m]
 Eigen::Matrix3d rotationX(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()).toRotationMatrix(); }
 Eigen::Matrix3d rotationY(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 Transform at(const Eigen::Vector3d& p, const Eigen::Matrix3d& R = Eigen::Matrix3d::Identity()) { return Transform{R, p}; }
+// A box obstacle's solid, as Obstacle::box places it: centre, axes, half edge lengths.
+CollisionShape boxAt(const Eigen::Vector3d& center, const Eigen::Matrix3d& R, const Eigen::Vector3d& half) {
+  return CollisionShape::box(2.0 * half, at(center, R));
+}
+const HalfSpace kFloor{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ()};
 
 const CollisionShape kSphere = CollisionShape::sphere(0.07);
 const CollisionShape kCylinder = CollisionShape::cylinder(0.065, 0.2);
@@ -39,11 +44,11 @@ void expectVectorNear(const Eigen::Vector3d& actual, const Eigen::Vector3d& expe
 TEST(SimPlanePenetration, SphereOnTiltedPlane) {
   const Eigen::Vector3d n = Eigen::Vector3d(0.0, 0.6, 0.8), c(0.1, 0.05, 0.02);
   Penetration p;
-  ASSERT_TRUE(planePenetration(Eigen::Vector3d::Zero(), n, kSphere, at(c), p));
+  ASSERT_TRUE(planePenetration(HalfSpace{Eigen::Vector3d::Zero(), n}, kSphere, at(c), p));
   EXPECT_NEAR(p.depth, 0.07 - n.dot(c), kExact);  // r − n·c = 0.07 − 0.046
   expectVectorNear(p.normal, n, kExact, "normal");
   expectVectorNear(p.point, c - 0.07 * n, kExact, "point");
-  EXPECT_FALSE(planePenetration(Eigen::Vector3d::Zero(), n, kSphere, at(c + 0.03 * n), p));
+  EXPECT_FALSE(planePenetration(HalfSpace{Eigen::Vector3d::Zero(), n}, kSphere, at(c + 0.03 * n), p));
 }
 
 TEST(SimPlanePenetration, TiltedCylinderTouchesWithItsLowestRimPoint) {
@@ -52,7 +57,7 @@ TEST(SimPlanePenetration, TiltedCylinderTouchesWithItsLowestRimPoint) {
   const double theta = 0.4, r = 0.065, h = 0.1;
   const Eigen::Vector3d c(0.2, -0.1, 0.1);
   Penetration p;
-  ASSERT_TRUE(planePenetration(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kCylinder, at(c, rotationX(-theta)), p));
+  ASSERT_TRUE(planePenetration(kFloor, kCylinder, at(c, rotationX(-theta)), p));
   const Eigen::Vector3d a(0.0, std::sin(theta), std::cos(theta));
   EXPECT_NEAR(p.depth, h * std::cos(theta) + r * std::sin(theta) - c.z(), kExact);
   expectVectorNear(p.point, c - h * a + r * Eigen::Vector3d(0.0, std::cos(theta), -std::sin(theta)), kExact, "point");
@@ -61,10 +66,10 @@ TEST(SimPlanePenetration, TiltedCylinderTouchesWithItsLowestRimPoint) {
 
 TEST(SimPlanePenetration, CylinderFlatOnItsCapOrSideTakesTheFaceCentre) {
   Penetration p;
-  ASSERT_TRUE(planePenetration(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kCylinder, at(Eigen::Vector3d(0, 0, 0.09)), p));
+  ASSERT_TRUE(planePenetration(kFloor, kCylinder, at(Eigen::Vector3d(0, 0, 0.09)), p));
   EXPECT_NEAR(p.depth, 0.01, kExact);
   expectVectorNear(p.point, Eigen::Vector3d(0, 0, -0.01), kExact, "cap centre");
-  ASSERT_TRUE(planePenetration(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kCylinder,
+  ASSERT_TRUE(planePenetration(kFloor, kCylinder,
                                at(Eigen::Vector3d(0, 0, 0.06), rotationY(M_PI / 2)), p));
   EXPECT_NEAR(p.depth, 0.005, kExact);
   expectVectorNear(p.point, Eigen::Vector3d(0, 0, -0.005), kExact, "middle of the side line");
@@ -76,7 +81,7 @@ TEST(SimPlanePenetration, RotatedBoxTouchesWithItsLowestEdge) {
   const Eigen::Matrix3d R = rotationX(M_PI / 6);
   const Eigen::Vector3d c(0.0, 0.0, 0.15);
   Penetration p;
-  ASSERT_TRUE(planePenetration(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kBox, at(c, R), p));
+  ASSERT_TRUE(planePenetration(kFloor, kBox, at(c, R), p));
   EXPECT_NEAR(p.depth, 0.1 * 0.5 + 0.15 * std::cos(M_PI / 6) - 0.15, kExact);
   expectVectorNear(p.point, c - 0.1 * R.col(1) - 0.15 * R.col(2), kExact, "point");
 }
@@ -134,17 +139,17 @@ TEST(SimBoxPenetration, SphereShapeOnFaceEdgeAndInside) {
   const auto world = [&](const Eigen::Vector3d& local) { return Eigen::Vector3d(center + R * local); };
   Penetration p;
   // Above the top face: 0.06 above it.
-  ASSERT_TRUE(boxPenetration(center, R, half, kSphere, at(world(Eigen::Vector3d(0.05, 0.1, 0.16))), p));
+  ASSERT_TRUE(solidPenetration(boxAt(center, R, half), kSphere, at(world(Eigen::Vector3d(0.05, 0.1, 0.16))), p));
   EXPECT_NEAR(p.depth, 0.01, kExact);
   expectVectorNear(p.normal, R.col(2), kExact, "face normal");
   expectVectorNear(p.point, world(Eigen::Vector3d(0.05, 0.1, 0.09)), kExact, "face point");
   // Off the edge x = 0.2, z = 0.1, 0.04 away along (1, 0, 1)/√2.
   const Eigen::Vector3d d = Eigen::Vector3d(1, 0, 1).normalized();
-  ASSERT_TRUE(boxPenetration(center, R, half, kSphere, at(world(Eigen::Vector3d(0.2, 0, 0.1) + 0.04 * d)), p));
+  ASSERT_TRUE(solidPenetration(boxAt(center, R, half), kSphere, at(world(Eigen::Vector3d(0.2, 0, 0.1) + 0.04 * d)), p));
   EXPECT_NEAR(p.depth, 0.03, kExact);
   expectVectorNear(p.normal, R * d, kExact, "edge normal");
   // Centre inside, 0.02 below the top face: pushed out through it.
-  ASSERT_TRUE(boxPenetration(center, R, half, kSphere, at(world(Eigen::Vector3d(0.0, 0.0, 0.08))), p));
+  ASSERT_TRUE(solidPenetration(boxAt(center, R, half), kSphere, at(world(Eigen::Vector3d(0.0, 0.0, 0.08))), p));
   EXPECT_NEAR(p.depth, 0.09, kExact);
   expectVectorNear(p.normal, R.col(2), kExact, "inside normal");
 }
@@ -153,11 +158,12 @@ TEST(SimBoxPenetration, SphereShapeOnFaceEdgeAndInside) {
 
 const Eigen::Vector3d kTableHalf(0.4, 0.3, 0.05);  // top face at z = 0 for a centre at z = −0.05
 const Eigen::Vector3d kTableCenter(0.0, 0.0, -0.05);
+const CollisionShape kTable = boxAt(kTableCenter, Eigen::Matrix3d::Identity(), kTableHalf);
 
 TEST(SimBoxPenetration, CylinderSideOnFace) {
   Penetration p;
   const Eigen::Vector3d c(0.1, 0.05, 0.065 - 0.004);
-  ASSERT_TRUE(boxPenetration(kTableCenter, Eigen::Matrix3d::Identity(), kTableHalf, kCylinder, at(c, rotationY(M_PI / 2)), p));
+  ASSERT_TRUE(solidPenetration(kTable, kCylinder, at(c, rotationY(M_PI / 2)), p));
   EXPECT_NEAR(p.depth, 0.004, kEpa);
   expectVectorNear(p.normal, Eigen::Vector3d::UnitZ(), kEpa, "normal");
   EXPECT_NEAR(p.point.z(), -0.004, kEpa);  // on the side line, somewhere along it
@@ -168,8 +174,8 @@ TEST(SimBoxPenetration, CylinderSideOnFace) {
 TEST(SimBoxPenetration, TiltedCylinderRimOnFaceMatchesThePlane) {
   const Transform pose = at(Eigen::Vector3d(0.1, 0.0, 0.1), rotationX(-0.4));
   Penetration box, plane;
-  ASSERT_TRUE(boxPenetration(kTableCenter, Eigen::Matrix3d::Identity(), kTableHalf, kCylinder, pose, box));
-  ASSERT_TRUE(planePenetration(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), kCylinder, pose, plane));
+  ASSERT_TRUE(solidPenetration(kTable, kCylinder, pose, box));
+  ASSERT_TRUE(planePenetration(kFloor, kCylinder, pose, plane));
   EXPECT_NEAR(box.depth, plane.depth, kEpa);
   expectVectorNear(box.normal, plane.normal, kEpa, "normal");
   expectVectorNear(box.point, plane.point, kWitness, "point");  // a unique deepest point: the witness finds it
@@ -184,7 +190,7 @@ TEST(SimBoxPenetration, BoxEdgeIntoCylinderSide) {
   const double edge_z = h * std::sqrt(2.0);
   const Eigen::Vector3d c(0.02, 0.01, edge_z + r - depth);  // the axis crosses over the edge
   Penetration p;
-  ASSERT_TRUE(boxPenetration(box_center, R, Eigen::Vector3d::Constant(h), kCylinder, at(c, rotationY(M_PI / 2)), p));
+  ASSERT_TRUE(solidPenetration(boxAt(box_center, R, Eigen::Vector3d::Constant(h)), kCylinder, at(c, rotationY(M_PI / 2)), p));
   EXPECT_NEAR(p.depth, depth, kEpa);
   expectVectorNear(p.normal, Eigen::Vector3d::UnitZ(), 1e-7, "normal");
   expectVectorNear(p.point, Eigen::Vector3d(0.0, 0.01, edge_z - depth), kWitness, "point");
@@ -198,7 +204,7 @@ TEST(SimBoxPenetration, BoxCornerIntoCylinderCap) {
   const double corner_z = h * std::sqrt(3.0);
   const Eigen::Vector3d c(0.01, -0.02, corner_z + 0.1 - depth);  // a vertical cylinder, cap over the corner
   Penetration p;
-  ASSERT_TRUE(boxPenetration(Eigen::Vector3d::Zero(), R, Eigen::Vector3d::Constant(h), kCylinder, at(c), p));
+  ASSERT_TRUE(solidPenetration(boxAt(Eigen::Vector3d::Zero(), R, Eigen::Vector3d::Constant(h)), kCylinder, at(c), p));
   EXPECT_NEAR(p.depth, depth, kEpa);
   expectVectorNear(p.normal, Eigen::Vector3d::UnitZ(), 1e-7, "normal");
   expectVectorNear(p.point, Eigen::Vector3d(0.0, 0.0, corner_z - depth), kWitness, "point");
@@ -212,7 +218,7 @@ TEST(SimBoxPenetration, CrossedBoxEdges) {
   const CollisionShape cube = CollisionShape::box(Eigen::Vector3d::Constant(2 * a));
   const Eigen::Vector3d c(0.0, 0.0, 2 * a * std::sqrt(2.0) - depth);
   Penetration p;
-  ASSERT_TRUE(boxPenetration(Eigen::Vector3d::Zero(), obstacle_rotation, Eigen::Vector3d::Constant(a), cube, at(c, shape_rotation), p));
+  ASSERT_TRUE(solidPenetration(boxAt(Eigen::Vector3d::Zero(), obstacle_rotation, Eigen::Vector3d::Constant(a)), cube, at(c, shape_rotation), p));
   EXPECT_NEAR(p.depth, depth, kEpa);
   expectVectorNear(p.normal, Eigen::Vector3d::UnitZ(), 1e-7, "normal");
   expectVectorNear(p.point, Eigen::Vector3d(0, 0, a * std::sqrt(2.0) - depth), kWitness, "point");
@@ -222,7 +228,7 @@ TEST(SimBoxPenetration, CrossedBoxEdges) {
 // to ∂(A − B)). Sampled on a Fibonacci sphere and densely on the great circles where the support
 // functions have kinks (normal to each body's axes), plus the faces' normals and edge cross products
 // where a polytope's minimum sits; every sample is an upper bound, the densest within ~1e-7 m.
-double bruteForceDepth(const ConvexBody& a, const ConvexBody& b) {
+double bruteForceDepth(const CollisionShape& a, const CollisionShape& b) {
   double best = std::numeric_limits<double>::infinity();
   const auto f = [&](const Eigen::Vector3d& u) { best = std::min(best, u.dot(a.support(u)) - u.dot(b.support(-u))); };
   const int sphere_samples = 20000, circle_samples = 20000;
@@ -230,9 +236,9 @@ double bruteForceDepth(const ConvexBody& a, const ConvexBody& b) {
     const double z = 1.0 - 2.0 * (i + 0.5) / sphere_samples, r = std::sqrt(1.0 - z * z), phi = 2.399963229728653 * i;
     f(Eigen::Vector3d(r * std::cos(phi), r * std::sin(phi), z));
   }
-  for (const ConvexBody* body : {&a, &b})
+  for (const CollisionShape* body : {&a, &b})
     for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d axis = body->rotation.col(i), e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+      const Eigen::Vector3d axis = body->placement.rotation.col(i), e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
       for (int k = 0; k < circle_samples; ++k) {
         const double t = 2.0 * M_PI * k / circle_samples;
         f(std::cos(t) * e1 + std::sin(t) * e2);
@@ -242,7 +248,7 @@ double bruteForceDepth(const ConvexBody& a, const ConvexBody& b) {
     }
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      const Eigen::Vector3d cross = a.rotation.col(i).cross(b.rotation.col(j));
+      const Eigen::Vector3d cross = a.placement.rotation.col(i).cross(b.placement.rotation.col(j));
       if (cross.norm() < 1e-9) continue;
       f(cross.normalized());
       f(-cross.normalized());
@@ -268,14 +274,10 @@ TEST(SimBoxPenetration, MatchesBruteForceAndSeparatesByExactlyTheDepth) {
     // Shape centres spread so most cases are shallow (as contacts are), some deep.
     const Eigen::Vector3d shape_c = center + 0.35 * Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng));
     const Transform pose = at(shape_c, shape_R);
-    const ConvexBody a = detail::convexBodyOf(shape, pose);
-    ConvexBody b;
-    b.center = center;
-    b.rotation = R;
-    b.half_extents = half;
-    const double reference = bruteForceDepth(a, b);
+    const CollisionShape box = boxAt(center, R, half);
+    const double reference = bruteForceDepth(shape.withPlacement(pose), box);
     Penetration p;
-    const bool hit = boxPenetration(center, R, half, shape, pose, p);
+    const bool hit = solidPenetration(box, shape, pose, p);
     if (reference <= 1e-6) {
       EXPECT_TRUE(!hit || p.depth < 2e-6) << "trial " << trial << ": contact where the bodies are apart";
       continue;
@@ -289,8 +291,8 @@ TEST(SimBoxPenetration, MatchesBruteForceAndSeparatesByExactlyTheDepth) {
     // The defining property: shifted by (δ + ε) along n the shape is free, by (δ − ε) it is not.
     Penetration shifted;
     const Transform out = at(shape_c + (p.depth + 1e-6) * p.normal, shape_R), in = at(shape_c + (p.depth - 1e-6) * p.normal, shape_R);
-    EXPECT_FALSE(boxPenetration(center, R, half, shape, out, shifted) && shifted.depth > 1e-9) << "trial " << trial;
-    EXPECT_TRUE(boxPenetration(center, R, half, shape, in, shifted)) << "trial " << trial;
+    EXPECT_FALSE(solidPenetration(box, shape, out, shifted) && shifted.depth > 1e-9) << "trial " << trial;
+    EXPECT_TRUE(solidPenetration(box, shape, in, shifted)) << "trial " << trial;
     // The deepest point is on the shape's surface.
     EXPECT_LT(std::abs(shape.signedDistance(pose.inverse().act(p.point))), 1e-6) << "trial " << trial;
   }
@@ -308,7 +310,7 @@ TEST(SimBoxPenetration, DepthIsContinuousAsACylinderRollsOverAnEdge) {
   for (double x = 0.3; x <= 0.5; x += step) {
     Penetration p;
     const Transform pose = at(Eigen::Vector3d(x, 0.0, 0.065 - 0.005), rotationX(M_PI / 2));
-    const bool hit = boxPenetration(kTableCenter, Eigen::Matrix3d::Identity(), kTableHalf, kCylinder, pose, p);
+    const bool hit = solidPenetration(kTable, kCylinder, pose, p);
     const double depth = hit ? p.depth : 0.0;
     if (previous >= 0.0) largest_jump = std::max(largest_jump, std::abs(depth - previous));
     if (hit && previous > 0.0) largest_turn = std::max(largest_turn, std::acos(std::min(1.0, p.normal.dot(previous_normal))));

@@ -1,7 +1,7 @@
 // The simulator as a whole: the human hand's force depends on how the arm yields, several sources
 // on one link combine as documented, friction follows the regularized Coulomb law, the feedback it
-// emits passes the controller's own plausibility check, and it repeats itself for a seed. Also the
-// hand's scripted path on its own.
+// emits passes the controller's own plausibility check, a contact too stiff for the sub-step is
+// refused, and it repeats itself for a seed. Also the hand's scripted path on its own.
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
-#include "cfmpc/ocp/contact_feedback.hpp"
+#include "cfmpc/ocp/contact_feedback_check.hpp"
 #include "cfmpc/sim/simulator.hpp"
 
 namespace cfmpc {
@@ -94,7 +94,7 @@ double meanHoldForce(bool stiff, double& largest_force) {
   for (int i = 0; i < 3000; ++i) {
     command = gravityTorque(model, data, sim.last().q);
     if (stiff) command += 3600.0 * M * (kPose - sim.last().q) - 120.0 * M * sim.last().v;
-    const SimulatorStep& s = sim.step(command);
+    const PlantStep& s = sim.step(command);
     EXPECT_EQ(s.status, PlantStatus::Ok);
     EXPECT_LE(s.contacts.size(), 1u);
     double force = 0.0;
@@ -202,7 +202,7 @@ TEST(SimTrueContacts, FrictionIsRegularizedCoulomb) {
   Environment environment;
   environment.add(Obstacle::plane("wall", Eigen::Vector3d(0.06, 0, 0), -Eigen::Vector3d::UnitX(), wall));
   // M's factor, as the plant leaves it, for the regularization check (inactive at this mass).
-  Plant plant(model);
+  RigidBodyPlant plant(model);
   plant.reset(Eigen::VectorXd::Zero(7), v);
   TrueContacts contacts(model);
   contacts.evaluate(model, plant.data(), environment, {}, 0.0, 1e-4);
@@ -214,6 +214,27 @@ TEST(SimTrueContacts, FrictionIsRegularizedCoulomb) {
                                    0.5 * normal / std::sqrt(sliding.squaredNorm() + 0.01 * 0.01) * sliding;
   EXPECT_LT((c->force - expected).norm(), 1e-9) << c->force.transpose() << " vs " << expected.transpose();
 }
+
+// ---- configuration ----
+
+TEST(Simulator, RefusesAContactTooStiffForTheStep) {
+  ContactMaterial steel;
+  steel.stiffness = 1e8;
+  Environment environment;
+  environment.add(Obstacle::plane("steel", Eigen::Vector3d(0, 0, -1), Eigen::Vector3d::UnitZ(), steel));
+  try {
+    Simulator sim(loadUrdf(kLwr), environment);
+    FAIL() << "accepted a 1e8 N/m contact at a 0.1 ms step";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacle 'steel'"), std::string::npos) << e.what();
+  }
+  RigidBodyPlantSettings fine;
+  fine.sub_steps = 200;  // 5 µs: now it is within the bound
+  SimulatorSettings settings;
+  settings.plant = fine;
+  EXPECT_NO_THROW(Simulator(loadUrdf(kLwr), environment, {}, settings));
+}
+
 
 // ---- determinism ----
 
@@ -232,7 +253,7 @@ TEST(Simulator, RepeatsItselfForASeedAndTheNoiseNeverTouchesThePlant) {
     sim.reset(q, Eigen::VectorXd::Zero(7));
     Data data(model);
     for (int i = 0; i < 1500; ++i) {
-      const SimulatorStep& s = sim.step(0.8 * gravityTorque(model, data, sim.last().q));
+      const PlantStep& s = sim.step(0.8 * gravityTorque(model, data, sim.last().q));
       states.insert(states.end(), s.q.data(), s.q.data() + 7);
       for (const ContactFeedback& f : s.feedback) feedback.push_back(f.force.x() + f.point.z());
     }

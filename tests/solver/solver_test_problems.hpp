@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "cfmpc/ocp/action_model.hpp"
-#include "cfmpc/ocp/lqr_action.hpp"
-#include "cfmpc/ocp/shooting_problem.hpp"
+#include "cfmpc/core/action_model.hpp"
+#include "cfmpc/core/lqr_action.hpp"
+#include "cfmpc/core/shooting_problem.hpp"
 
 namespace cfmpc_test {
 

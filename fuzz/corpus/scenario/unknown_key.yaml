@@ -1,5 +1,5 @@
 name: small
-model: lwr4plus.urdf
+model: ../../models/lwr4plus.urdf
 duration: 1.0
 initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]
 controller:

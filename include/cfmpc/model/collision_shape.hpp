@@ -1,5 +1,7 @@
 #pragma once
-// Collision primitives attached to a link (paper §IV: the simulator touches them to obstacles).
+// Collision primitives (paper §IV: the simulator touches them to obstacles). One type for every
+// solid in the simulated world: a link's shapes, placed in the link's frame, and an obstacle's solid,
+// placed in the world (the world being the base, link 0).
 
 #include <Eigen/Core>
 
@@ -11,10 +13,10 @@ enum class ShapeType { Sphere, Cylinder, Box };
 
 struct CollisionShape {
   ShapeType type = ShapeType::Sphere;
-  Transform placement;  // shape frame in the link frame; a cylinder's axis is the shape's z
-  double radius = 0.0;  // sphere, cylinder
-  double length = 0.0;  // cylinder, along its z
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box, full edge lengths
+  Transform placement;  // shape frame in its parent's (a link's, or the world's); a cylinder's axis is the shape's z
+  double radius = 0.0;  // sphere, cylinder [m]
+  double length = 0.0;  // cylinder, along its z [m]
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box, full edge lengths [m]
 
   static CollisionShape sphere(double radius, const Transform& placement = Transform{}) {
     CollisionShape s;
@@ -39,25 +41,24 @@ struct CollisionShape {
     return s;
   }
 
-  // Distance from a point (link frame) to the shape's surface; negative inside.
-  double signedDistance(const Eigen::Vector3d& point_in_link) const;
-};
-
-inline double CollisionShape::signedDistance(const Eigen::Vector3d& point_in_link) const {
-  const Eigen::Vector3d p = placement.rotation.transpose() * (point_in_link - placement.translation);
-  switch (type) {
-    case ShapeType::Sphere:
-      return p.norm() - radius;
-    case ShapeType::Cylinder: {
-      const Eigen::Vector2d d(p.head<2>().norm() - radius, std::abs(p.z()) - 0.5 * length);
-      return std::min(std::max(d.x(), d.y()), 0.0) + d.cwiseMax(0.0).norm();
-    }
-    case ShapeType::Box: {
-      const Eigen::Vector3d d = p.cwiseAbs() - 0.5 * size;
-      return std::min(d.maxCoeff(), 0.0) + d.cwiseMax(0.0).norm();
-    }
+  // The same shape placed elsewhere, e.g. a link's shape at its pose in the world.
+  CollisionShape withPlacement(const Transform& new_placement) const {
+    CollisionShape s = *this;
+    s.placement = new_placement;
+    return s;
   }
-  return 0.0;
-}
+
+  // Distance from a point (parent frame) to the shape's surface; negative inside.
+  double signedDistance(const Eigen::Vector3d& point_in_parent) const;
+
+  // The support function, argmax over the shape of u·x for a direction u (parent frame; need not be
+  // unit), in the parent frame. Ties (u normal to a face or a cylinder's side) resolve to a vertex or
+  // a rim point, never to the inside of a face: GJK/EPA need extreme points, or their polytopes get
+  // coplanar slivers.
+  Eigen::Vector3d support(const Eigen::Vector3d& direction) const;
+
+  // Radius of a sphere about placement.translation that holds the shape [m].
+  double boundingRadius() const;
+};
 
 }  // namespace cfmpc

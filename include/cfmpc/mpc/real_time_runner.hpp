@@ -5,7 +5,7 @@
 //   MPC thread (owned here, as fast as it can): latest x̃ and latest feedback → Controller::update →
 //       publish the solution (u₀, K₀, x₀);
 //   control loop (the caller's 1 kHz thread): control(t, x) publishes x̃ and returns
-//       u = u₀ + K₀ (x − x₀) of the latest solution, clamped to the torque limits;
+//       u = u₀ + K₀ (x − x₀) of the latest solution, clamped to the torque limits (computePolicyTorque);
 //   feedback source (the caller's estimator thread, e.g. MCP-EP): setFeedback(contacts).
 //
 // What crosses between threads goes through LatestValue triple buffers, so control() and
@@ -36,7 +36,7 @@
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/mpc/latest_value.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
-#include "cfmpc/ocp/contact_feedback.hpp"
+#include "cfmpc/ocp/contact_feedback_check.hpp"
 #include "cfmpc/span.hpp"
 
 namespace cfmpc {
@@ -46,8 +46,8 @@ struct RealTimeRunnerSettings {
   // deadlines.
   double control_period = 1e-3;
   // A control tick that starts more than this many periods after the previous one plus a period
-  // counts as a deadline miss (sleep_until wakes some tens of µs late as a rule; half a period late
-  // is a tick the robot feels).
+  // counts as a deadline miss (sleep_until wakes a little late as a rule; half a period late is a
+  // tick the robot feels).
   double deadline_tolerance = 0.5;
   // [s] on the caller's clock: older solutions are not used (see the fallback above). Ten periods:
   // an order above the usual age (one or two periods when a solve takes under a period), so that
@@ -59,7 +59,7 @@ struct RealTimeRunnerSettings {
   // false: the MPC thread updates only when a new state or new feedback has arrived, and otherwise
   // sleeps idle_sleep; true: it also re-solves the same data (one more warm-started iteration).
   bool resolve_without_new_data = false;
-  double idle_sleep = 50e-6;  // [s]: under one update (65 µs in Release), a twentieth of a period
+  double idle_sleep = 50e-6;  // [s]: shorter than an update, a twentieth of a period
   // SCHED_FIFO priority of the MPC thread (1..99), 0: the default policy. Needs CAP_SYS_NICE or an
   // rtprio limit; without it the thread runs under the default policy (see statistics()).
   int mpc_priority = 0;
@@ -104,7 +104,6 @@ struct RealTimeSolution {
 struct RealTimeStatistics {
   static constexpr int kAgeBins = 32;
   static constexpr int kControlStatusCount = static_cast<int>(ControlStatus::InvalidSize) + 1;
-  static constexpr int kControllerStatusCount = static_cast<int>(ControllerStatus::SolverFailed) + 1;
   // Control side.
   std::int64_t control_ticks = 0;                          // control() calls
   std::array<std::int64_t, kControlStatusCount> control_status{};  // ticks by ControlStatus; they sum to control_ticks
@@ -116,7 +115,7 @@ struct RealTimeStatistics {
   double max_age_periods = 0.0, mean_age_periods = 0.0;
   // MPC side.
   std::int64_t mpc_updates = 0;
-  std::array<std::int64_t, kControllerStatusCount> update_status{};  // updates by ControllerStatus
+  std::array<std::int64_t, kControllerStatusCount> update_status{};  // updates by ControllerStatus (controller.hpp)
   std::int64_t updates_with_contacts = 0;                  // updates with at least one spring in the OCP
   double mean_solve_time_us = 0.0, max_solve_time_us = 0.0;
   bool mpc_real_time_priority = false;                     // SCHED_FIFO applied to the MPC thread
@@ -208,8 +207,8 @@ class RealTimeRunner {
 
   // Control thread's own.
   Data control_data_;             // for g(q)
-  Eigen::VectorXd last_finite_q_;  // n
-  Eigen::VectorXd state_error_;    // 2n, x − x₀
+  Eigen::VectorXd last_finite_q_;  // nq
+  Eigen::VectorXd state_error_;    // nq + nv, scratch of computePolicyTorque: x − x₀
   std::int64_t state_sequence_ = 0;
   std::int64_t previous_tick_ns_ = -1;  // steady clock; -1: no tick yet
   // Feedback thread's own.
@@ -228,7 +227,7 @@ class RealTimeRunner {
   Maximum max_tick_interval_ns_, max_control_time_ns_, max_age_ns_;
   // Written by the MPC thread.
   Counter mpc_updates_, updates_with_contacts_, solve_time_sum_ns_;
-  std::array<Counter, RealTimeStatistics::kControllerStatusCount> update_status_;
+  std::array<Counter, kControllerStatusCount> update_status_;
   Maximum max_solve_time_ns_;
   // Written by the feedback thread.
   Counter feedback_sets_, feedback_truncated_;

@@ -16,7 +16,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cfmpc/ocp/action_model.hpp"
+#include "cfmpc/core/action_model.hpp"
 #include "cfmpc/ocp/node_state.hpp"
 
 namespace cfmpc {

@@ -1,6 +1,6 @@
 #pragma once
 // What the costs of one node see: the state, the control, the link kinematics and the predicted
-// contact forces λ_i(q) with their derivatives. NodeWorkspace computes it from (x, u) and the
+// contact forces λ_i(q) with their derivatives. NodeStateEvaluator computes it from (x, u) and the
 // contact set, once per node, for the dynamics and all costs to share.
 
 #include <Eigen/Core>
@@ -38,9 +38,9 @@ struct NodeState {
   const Eigen::MatrixXd* gravity_torque_dq;  // ∂g/∂q if requested and differentiating, else null
 };
 
-class NodeWorkspace {
+class NodeStateEvaluator {
  public:
-  NodeWorkspace(const Model& model, bool with_gravity_torque)
+  NodeStateEvaluator(const Model& model, bool with_gravity_torque)
       : kinematics(model), with_gravity_(with_gravity_torque) {
     contacts_.reserve(static_cast<size_t>(model.nq()));
     for (int i = 0; i < model.nq(); ++i) contacts_.emplace_back(model.nv());

@@ -4,8 +4,8 @@
 // cost of their own: swap the twin in, or compare the two side by side.
 //
 // The twin re-evaluates the whole node at each perturbed point (kinematics, contact forces λ(q),
-// g(q)) with its own NodeWorkspace, so it differentiates through everything the cost sees; the node
-// handed to it must therefore come from the same Model and ContactSet it was built with. Steps are
+// g(q)) with its own NodeStateEvaluator, so it differentiates through everything the cost sees; the
+// node handed to it must therefore come from the same Model and ContactSet it was built with. Steps are
 // hᵢ = √ε max(1, |zᵢ|) over z = (q, v, u): forward differences then carry a truncation error
 // ½ hᵢ |∂²f/∂zᵢ²| and a rounding error ≈ 2ε |f| / hᵢ, both of relative order √ε ≈ 1.5e-8.
 //
@@ -25,7 +25,7 @@
 #include <limits>
 #include <memory>
 
-#include "cfmpc/ocp/action_model.hpp"
+#include "cfmpc/core/action_model.hpp"
 #include "cfmpc/ocp/contact_set.hpp"
 #include "cfmpc/ocp/cost.hpp"
 #include "cfmpc/ocp/node_state.hpp"
@@ -37,7 +37,7 @@ struct NumDiffCostData : CostData {
       : CostData(cost.residualSize(), model.nv(), nu),
         workspace(model, cost.needsGravityTorque()),
         cost_data(cost.createData(model, nu)),
-        scratch(2 * model.nv(), nu),
+        scratch(model.nq() + model.nv(), nu),
         q(model.nq()),
         v(model.nv()),
         u(nu),
@@ -53,9 +53,9 @@ struct NumDiffCostData : CostData {
     gradient_dz.setZero();
   }
 
-  NodeWorkspace workspace;              // the node at the perturbed points
+  NodeStateEvaluator workspace;         // the node at the perturbed points
   std::unique_ptr<CostData> cost_data;  // the differentiated cost's own data
-  ActionData scratch;                   // (2n, nu), the analytic gradient at a perturbed point
+  ActionData scratch;                   // (nq + nv, nu), the analytic gradient at a perturbed point
   Eigen::VectorXd q, v, u;              // n, n, nu: the perturbed point
   Eigen::MatrixXd residual_dz;          // nr x (2n + nu), ∂r/∂(q, v, u)
   Eigen::VectorXd gradient;             // 2n + nu, ∂l/∂(q, v, u) from differences of the value

@@ -16,7 +16,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "cfmpc/ocp/contact_feedback.hpp"
+#include "cfmpc/ocp/contact_feedback_check.hpp"
 #include "cfmpc/spatial/transform.hpp"
 
 namespace cfmpc {

@@ -5,8 +5,8 @@
 // properties of the simulated world, unknown to the controller (whose k_env = 3500 N/m is a model).
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
-#include <stdexcept>
 #include <string>
 
 namespace cfmpc {
@@ -18,17 +18,7 @@ struct ContactMaterial {
   double friction_regularization_velocity = 0.01;  // v_s [m/s]: below it friction acts as a viscous drag
 
   // Throws std::invalid_argument naming `where` and the bad value.
-  void validate(const std::string& where) const {
-    const auto fail = [&](const char* what, double value, const char* expected) {
-      throw std::invalid_argument(where + ": " + what + " = " + std::to_string(value) + ", expected " + expected);
-    };
-    if (!(std::isfinite(stiffness) && stiffness > 0.0)) fail("stiffness", stiffness, "finite and > 0 N/m");
-    if (!(std::isfinite(damping) && damping >= 0.0)) fail("damping", damping, "finite and >= 0 N s/m");
-    if (!(std::isfinite(friction_coefficient) && friction_coefficient >= 0.0))
-      fail("friction_coefficient", friction_coefficient, "finite and >= 0");
-    if (!(std::isfinite(friction_regularization_velocity) && friction_regularization_velocity > 0.0))
-      fail("friction_regularization_velocity", friction_regularization_velocity, "finite and > 0 m/s");
-  }
+  void validate(const std::string& where) const;
 };
 
 // λ_n = max(0, k δ + d δ̇) [N] for a depth δ > 0 [m] growing at δ̇ [m/s].
@@ -39,12 +29,7 @@ inline double normalContactForce(const ContactMaterial& material, double depth, 
 // λ_t = −μ λ_n v_t / √(|v_t|² + v_s²) [N], v_t the link's sliding velocity relative to the obstacle.
 // The regularization makes friction a drag of slope μ λ_n / v_s at rest, which an explicit step can
 // integrate; `regularization_velocity` may be raised above the material's v_s for that reason.
-inline Eigen::Vector3d frictionContactForce(const ContactMaterial& material, double normal_force,
-                                            const Eigen::Vector3d& tangential_velocity,
-                                            double regularization_velocity) {
-  if (material.friction_coefficient == 0.0 || normal_force == 0.0) return Eigen::Vector3d::Zero();
-  const double speed2 = tangential_velocity.squaredNorm() + regularization_velocity * regularization_velocity;
-  return (-material.friction_coefficient * normal_force / std::sqrt(speed2)) * tangential_velocity;
-}
+Eigen::Vector3d frictionContactForce(const ContactMaterial& material, double normal_force,
+                                     const Eigen::Vector3d& tangential_velocity, double regularization_velocity);
 
 }  // namespace cfmpc

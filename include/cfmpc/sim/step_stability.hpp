@@ -12,18 +12,10 @@
 // energy at a large ωh well inside it: one reason the simulator keeps a margin, and the default
 // step keeps ωh ≈ 0.1 on the stiffest intended contact.
 
-#include <cmath>
-#include <limits>
-
 namespace cfmpc {
 
 // The largest stable step h [s] for stiffness k [N/m] (or N m/rad), damping d and mass m [kg]
 // (or kg m²); infinite when neither spring nor damper acts.
-inline double semiImplicitEulerStepBound(double stiffness, double damping, double mass) {
-  if (stiffness <= 0.0) return damping > 0.0 ? 2.0 * mass / damping : std::numeric_limits<double>::infinity();
-  const double omega = std::sqrt(stiffness / mass);
-  const double zeta = damping / (2.0 * std::sqrt(stiffness * mass));
-  return 2.0 * (std::sqrt(1.0 + zeta * zeta) - zeta) / omega;
-}
+double semiImplicitEulerStepBound(double stiffness, double damping, double mass);
 
 }  // namespace cfmpc

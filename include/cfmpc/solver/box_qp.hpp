@@ -81,8 +81,9 @@ class BoxQp {
     solveFreeInPlace(rhs);
   }
   // The same from the right: lhs ← lhs H̃⁻¹ with the clamped columns zeroed first. For the gains
-  // Kᵀ = −Q_xu H̃⁻¹ this works on contiguous columns of length nx, about twice as fast for the
-  // sizes of an arm (nu = 7, nx = 14) as the blocked triangular solve of the left-hand form.
+  // Kᵀ = −Q_xu H̃⁻¹ this works on contiguous columns of length nx, which at an arm's sizes (nu = 7,
+  // nx = 14) beats the blocked triangular solve of the left-hand form (the speed pass in
+  // benchmarks/README.md).
   template <class Lhs>
   void solveFreeOnTheRight(Eigen::MatrixBase<Lhs>& lhs) const;
   template <class Lhs>
@@ -242,7 +243,7 @@ void BoxQp::solveFreeInPlace(Eigen::MatrixBase<Rhs>& rhs) const {
 namespace detail {
 // lhs ← lhs (L Lᵀ)⁻¹ by columns: Y Lᵀ = X forward, Y_i = (X_i − Σ_{k<i} L_ik Y_k) / L_ii, then Z L = Y
 // backward, Z_i = (Y_i − Σ_{k>i} L_ki Z_k) / L_ii. Rows is the column length, fixed at compile time for
-// the arms we ship (callgrind: 14-row columns run in about half the instructions of dynamic ones).
+// the arms we ship, so that the column operations unroll.
 template <int Rows, class Lhs>
 void solveOnTheRightByColumns(const Eigen::MatrixXd& L, Lhs& lhs) {
   const Eigen::Index n = L.rows();

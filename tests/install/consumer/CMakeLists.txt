@@ -1,4 +1,5 @@
-# A project that knows cfmpc only as an installed package.
+# A project that knows cfmpc only as an installed package, and uses only the controller:
+# cfmpc::cfmpc, without the scenario component (no yaml-cpp on its include or link line).
 cmake_minimum_required(VERSION 3.16)
 project(cfmpc_consumer LANGUAGES CXX)
 

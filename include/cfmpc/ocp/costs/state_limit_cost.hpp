@@ -21,7 +21,7 @@ class StateLimitCost : public Cost {
   // Bounds of size 2n over (q, v), ±∞ allowed. Throws std::invalid_argument on a size mismatch, a
   // NaN, or a lower bound above its upper bound.
   StateLimitCost(const Model& model, double weight, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper)
-      : Cost("state_limits", weight, 2 * model.nv()), model_name_(model.name()) {
+      : Cost("state_limits", weight, model.nq() + model.nv()), model_name_(model.name()) {
     joint_names_.reserve(static_cast<size_t>(model.nv()));
     for (int k = 1; k <= model.nq(); ++k) joint_names_.push_back(model.joint(k).name);
     setLimits(lower, upper);
@@ -38,12 +38,12 @@ class StateLimitCost : public Cost {
       detail::throwCostArgument(name, "position margin must be finite and ≥ 0, got " + detail::formatNumber(position_margin));
     if (!(velocity_margin >= 0.0 && velocity_margin < 1.0))
       detail::throwCostArgument(name, "velocity margin must be a fraction in [0, 1), got " + detail::formatNumber(velocity_margin));
-    const Eigen::Index n = model.nv();
-    Eigen::VectorXd lower(2 * n), upper(2 * n);
-    lower.head(n) = model.positionLower().array() + position_margin;
-    upper.head(n) = model.positionUpper().array() - position_margin;
-    upper.tail(n) = (1.0 - velocity_margin) * model.velocityLimit();
-    lower.tail(n) = -upper.tail(n);
+    const Eigen::Index nq = model.nq(), nv = model.nv();
+    Eigen::VectorXd lower(nq + nv), upper(nq + nv);
+    lower.head(nq) = model.positionLower().array() + position_margin;
+    upper.head(nq) = model.positionUpper().array() - position_margin;
+    upper.tail(nv) = (1.0 - velocity_margin) * model.velocityLimit();
+    lower.tail(nv) = -upper.tail(nv);
     return StateLimitCost(model, weight, lower, upper);
   }
 

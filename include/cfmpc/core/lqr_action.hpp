@@ -1,0 +1,142 @@
+#pragma once
+// A linear-quadratic node: x⁺ = A x + B u + c with the cost
+//   L(x, u) = ½ xᵀQx + ½ uᵀRu + xᵀN u + qᵀx + rᵀu,
+// and, used as a terminal node, L_f(x) = ½ xᵀQx + qᵀx. Its derivatives are exact and constant, so a
+// problem of such nodes is a QP that Box-FDDP must solve in one iteration when unconstrained: the
+// known answer the solver is tested against, and a node of known cost for benchmarks.
+
+#include <Eigen/Core>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "cfmpc/core/action_model.hpp"
+
+namespace cfmpc {
+
+struct LqrData : ActionData {
+  LqrData(int nx, int nu)
+      : ActionData(nx, nu), state_term(Eigen::VectorXd::Zero(nx)), control_term(Eigen::VectorXd::Zero(nu)) {}
+
+  Eigen::VectorXd state_term;    // nx, ½Qx + Nu + q, so that L = xᵀ(·) + uᵀ(control_term)
+  Eigen::VectorXd control_term;  // nu, ½Ru + r
+};
+
+class LqrAction : public ActionModel {
+ public:
+  // Q and R are stored symmetrized, ½(Q + Qᵀ): the quadratic form is unchanged and the gradient
+  // formulas below then hold. Throws std::invalid_argument naming the first matrix of wrong size.
+  LqrAction(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXd& c, const Eigen::MatrixXd& Q,
+            const Eigen::MatrixXd& R, const Eigen::MatrixXd& N, const Eigen::VectorXd& q, const Eigen::VectorXd& r);
+
+  // A terminal node ½ xᵀQx + qᵀx (nu = 0; the running-node interface then sees x⁺ = x).
+  static std::shared_ptr<LqrAction> terminal(const Eigen::MatrixXd& Q, const Eigen::VectorXd& q);
+
+  // Box on u (paper eq. 10e); throws std::invalid_argument like ActionModel::setControlLimits.
+  void setControlBox(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) { setControlLimits(lower, upper); }
+
+  std::unique_ptr<ActionData> createData() const override { return std::make_unique<LqrData>(nx(), nu()); }
+
+  void calc(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+            const Eigen::Ref<const Eigen::VectorXd>& u) const override;
+  void calcDiff(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+                const Eigen::Ref<const Eigen::VectorXd>& u) const override;
+  void calc(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x) const override;
+  void calcDiff(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x) const override;
+
+  const Eigen::MatrixXd& A() const { return A_; }
+  const Eigen::MatrixXd& B() const { return B_; }
+  const Eigen::VectorXd& c() const { return c_; }
+  const Eigen::MatrixXd& Q() const { return Q_; }
+  const Eigen::MatrixXd& R() const { return R_; }
+  const Eigen::MatrixXd& N() const { return N_; }
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& r() const { return r_; }
+
+ private:
+  Eigen::MatrixXd A_;  // nx x nx
+  Eigen::MatrixXd B_;  // nx x nu
+  Eigen::VectorXd c_;  // nx
+  Eigen::MatrixXd Q_;  // nx x nx, symmetric
+  Eigen::MatrixXd R_;  // nu x nu, symmetric
+  Eigen::MatrixXd N_;  // nx x nu
+  Eigen::VectorXd q_;  // nx
+  Eigen::VectorXd r_;  // nu
+};
+
+namespace detail {
+inline void requireShape(const char* name, Eigen::Index rows, Eigen::Index cols, Eigen::Index expected_rows,
+                         Eigen::Index expected_cols) {
+  if (rows != expected_rows || cols != expected_cols)
+    throw std::invalid_argument(std::string("LqrAction: ") + name + " is " + std::to_string(rows) + " x " +
+                                std::to_string(cols) + ", expected " + std::to_string(expected_rows) + " x " +
+                                std::to_string(expected_cols));
+}
+}  // namespace detail
+
+inline LqrAction::LqrAction(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXd& c,
+                            const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R, const Eigen::MatrixXd& N,
+                            const Eigen::VectorXd& q, const Eigen::VectorXd& r)
+    : ActionModel(static_cast<int>(A.rows()), static_cast<int>(B.cols())),
+      A_(A), B_(B), c_(c), Q_(0.5 * (Q + Q.transpose())), R_(0.5 * (R + R.transpose())), N_(N), q_(q), r_(r) {
+  const Eigen::Index n = A.rows(), m = B.cols();
+  detail::requireShape("A", A.rows(), A.cols(), n, n);
+  detail::requireShape("B", B.rows(), B.cols(), n, m);
+  detail::requireShape("c", c.rows(), c.cols(), n, 1);
+  detail::requireShape("Q", Q.rows(), Q.cols(), n, n);
+  detail::requireShape("R", R.rows(), R.cols(), m, m);
+  detail::requireShape("N", N.rows(), N.cols(), n, m);
+  detail::requireShape("q", q.rows(), q.cols(), n, 1);
+  detail::requireShape("r", r.rows(), r.cols(), m, 1);
+}
+
+inline std::shared_ptr<LqrAction> LqrAction::terminal(const Eigen::MatrixXd& Q, const Eigen::VectorXd& q) {
+  const Eigen::Index n = Q.rows();
+  return std::make_shared<LqrAction>(Eigen::MatrixXd::Identity(n, n), Eigen::MatrixXd::Zero(n, 0),
+                                     Eigen::VectorXd::Zero(n), Q, Eigen::MatrixXd::Zero(0, 0),
+                                     Eigen::MatrixXd::Zero(n, 0), q, Eigen::VectorXd::Zero(0));
+}
+
+inline void LqrAction::calc(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& u) const {
+  auto& d = static_cast<LqrData&>(data);
+  d.xnext = c_;
+  d.xnext.noalias() += A_ * x;
+  d.xnext.noalias() += B_ * u;
+  d.state_term = q_;
+  d.state_term.noalias() += 0.5 * (Q_ * x);
+  d.state_term.noalias() += N_ * u;
+  d.control_term = r_;
+  d.control_term.noalias() += 0.5 * (R_ * u);
+  d.cost = x.dot(d.state_term) + u.dot(d.control_term);
+}
+
+inline void LqrAction::calcDiff(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                const Eigen::Ref<const Eigen::VectorXd>& u) const {
+  data.Fx = A_;
+  data.Fu = B_;
+  data.Lx = q_;
+  data.Lx.noalias() += Q_ * x;
+  data.Lx.noalias() += N_ * u;
+  data.Lu = r_;
+  data.Lu.noalias() += R_ * u;
+  data.Lu.noalias() += N_.transpose() * x;
+  data.Lxx = Q_;
+  data.Lxu = N_;
+  data.Luu = R_;
+}
+
+inline void LqrAction::calc(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  auto& d = static_cast<LqrData&>(data);
+  d.state_term = q_;
+  d.state_term.noalias() += 0.5 * (Q_ * x);
+  d.cost = x.dot(d.state_term);
+}
+
+inline void LqrAction::calcDiff(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  data.Lx = q_;
+  data.Lx.noalias() += Q_ * x;
+  data.Lxx = Q_;
+}
+
+}  // namespace cfmpc

@@ -1,0 +1,137 @@
+// The closed loop of a scenario (see scenario_runner.hpp): the controller against a Plant, the
+// period's record handed to the metrics, the log, the plots and the observer.
+
+#include "cfmpc/scenario/scenario_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <vector>
+
+#include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/model/urdf.hpp"
+#include "cfmpc/mpc/controller.hpp"
+#include "cfmpc/mpc/reference_trajectory.hpp"
+#include "cfmpc/scenario/scenario_log.hpp"
+#include "cfmpc/scenario/scenario_metrics.hpp"
+#include "cfmpc/scenario/scenario_plant.hpp"
+#include "cfmpc/scenario/scenario_plots.hpp"
+
+namespace cfmpc {
+
+ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOptions& options) {
+  const auto model = std::make_shared<const Model>(plant.model());
+  const int nq = model->nq(), nv = model->nv();
+  const auto references = std::make_shared<const PiecewiseTrajectory>(scenario.reference);
+  Controller controller(model, scenario.controller, references);
+  plant.reset(scenario.initial_q, scenario.initial_v);
+
+  const double period = plant.controlPeriod();
+  const long ticks = std::lround(scenario.duration / period);
+  const int ee_frame = model->frameIndex(scenario.controller.ocp.end_effector_frame);
+  Data data(*model);
+
+  ScenarioMetrics metrics(scenario, *model, ticks);
+  const std::vector<LogColumn> columns = scenarioLogColumns(nq);
+  std::optional<ScenarioLog> log;
+  std::optional<ScenarioPlots> plots;
+  std::filesystem::path dir;
+  if (!options.output_directory.empty()) {
+    dir = options.output_directory;
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);  // a failure shows as the log's
+    log.emplace((dir / "log.csv").string(), columns);
+    if (options.plots) plots.emplace(scenario, nq, period);
+  }
+
+  // The command in force and, in real-time emulation, the one being computed.
+  Command active(nv), pending(nv);
+  gravityTorque(*model, data, scenario.initial_q);
+  active.torque = data.gravity_torque;
+  active.state.head(nq) = scenario.initial_q;
+  long pending_ready = -1;  // tick from which `pending` applies; −1: the controller is idle
+  Eigen::VectorXd x(nq + nv), torque(nv);
+  const PlantStep* step = &plant.last();
+  double last_progress = 0.0;
+
+  for (long i = 0; i < ticks; ++i) {
+    const double t = static_cast<double>(i) * period;
+    x << step->q, step->v;
+    bool updated = false;
+    if (scenario.update_mode == UpdateMode::LockStep) {
+      active = controller.update(t, x, step->feedback);
+      updated = true;
+    } else {
+      if (pending_ready >= 0 && i >= pending_ready) {
+        active = pending;
+        pending_ready = -1;
+      }
+      if (pending_ready < 0) {
+        pending = controller.update(t, x, step->feedback);
+        const long delay = std::max(1L, static_cast<long>(std::ceil(pending.solve_time / period - 1e-9)));
+        pending_ready = i + delay;
+        updated = true;
+      }
+    }
+    const Command& latest = scenario.update_mode == UpdateMode::LockStep ? active : pending;
+    if (scenario.feedback_policy) controller.computePolicyTorque(active, x, torque);
+    else torque = active.torque;
+
+    forwardKinematics(*model, data, step->q);
+    const Eigen::Vector3d ee = framePlacement(*model, data, ee_frame).translation;
+    const Reference reference = references->at(t);
+    PeriodRecord record;
+    record.tick = i;
+    record.time = t;
+    record.measured_state = &x;
+    record.feedback = step->feedback;
+    record.command = &latest;
+    record.updated = updated;
+    record.applied_torque = &torque;
+    record.step = step;
+    record.end_effector = &ee;
+    record.reference = &reference;
+    metrics.sample(record);
+    if (plots) plots->sample(record);
+    if (log && i % scenario.log_every == 0) log->write(record);
+    if (options.observer) options.observer(record);
+
+    const size_t in_contact = step->contacts.size();
+    step = &plant.step(torque);
+    metrics.sampleStep(t, period, *step);
+    if (step->status != PlantStatus::Ok) break;
+    if (options.progress && metrics.duration() >= last_progress + 1.0 - 1e-9) {
+      last_progress = std::floor(metrics.duration() + 1e-9);
+      *options.progress << scenario.name << ": t = " << std::fixed << std::setprecision(1) << metrics.duration() << " / "
+                        << scenario.duration << " s, contacts " << in_contact << ", max body |λ| so far "
+                        << std::setprecision(2) << metrics.maxContactForce() << " N, last update "
+                        << std::setprecision(0) << latest.solve_time * 1e6 << " us\n"
+                        << std::defaultfloat;
+    }
+  }
+  log.reset();
+
+  const ScenarioSummary summary = metrics.summary();
+  if (!dir.empty()) {
+    std::ofstream json(dir / "summary.json");
+    json << toJson(summary);
+    if (!json) throw std::runtime_error("cannot write " + (dir / "summary.json").string());
+    if (plots) plots->write(dir, columns, metrics.solveTimes(), options.progress);
+  }
+  return summary;
+}
+
+ScenarioSummary runScenario(const Scenario& scenario, const RunOptions& options) {
+  const Model model = loadUrdf(scenario.model_path);
+  const std::unique_ptr<Plant> plant = makePlant(scenario, model);
+  return runScenario(scenario, *plant, options);
+}
+
+}  // namespace cfmpc

@@ -1,1 +1,0 @@
-cfmpc_add_test(test_contact_dynamics_action test_contact_dynamics_action.cpp)
