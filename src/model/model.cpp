@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cfmpc/spatial/rotation.hpp"
+
 namespace cfmpc {
 
 namespace {
@@ -73,9 +75,7 @@ ModelBuilder& ModelBuilder::addLink(const std::string& link_name, const Joint& j
   if (std::abs(joint.axis.norm() - 1.0) > 1e-9)
     throw std::invalid_argument(where + ": joint axis must be a unit vector, got norm " +
                                 std::to_string(joint.axis.norm()));
-  if (!joint.placement.rotation.allFinite() || !joint.placement.translation.allFinite() ||
-      !(joint.placement.rotation.transpose() * joint.placement.rotation).isIdentity(1e-9) ||
-      joint.placement.rotation.determinant() < 0.0)
+  if (!isRotation(joint.placement.rotation) || !joint.placement.translation.allFinite())
     throw std::invalid_argument(where + ": joint placement is not a finite proper rotation and translation");
   if (std::isnan(joint.position_lower) || std::isnan(joint.position_upper) || !(joint.position_lower <= joint.position_upper))
     throw std::invalid_argument(where + ": position limits [" + std::to_string(joint.position_lower) + ", " +

@@ -12,6 +12,7 @@
 #include "cfmpc/dynamics/detail/cholesky.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/spatial/rotation.hpp"
 #include "cfmpc/model/effort_limits.hpp"
 
 namespace cfmpc {
@@ -97,8 +98,7 @@ bool Controller::setReferences(double t) {
   const double dt = ocp_->settings().time_step;
   for (int k = 0; k <= ocp_->horizon(); ++k) {
     const Reference r = references_->at(t + k * dt);
-    if (!r.position.allFinite() || !r.contact_force.allFinite() || !r.orientation.allFinite() ||
-        !(r.orientation.transpose() * r.orientation).isIdentity(1e-9) || r.orientation.determinant() < 0.0)
+    if (!r.position.allFinite() || !r.contact_force.allFinite() || !isRotation(r.orientation))
       return false;
     ocp_->setPositionReference(k, r.position);
     ocp_->setOrientationReference(k, r.orientation);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cfmpc/spatial/rotation.hpp"
+
 namespace cfmpc {
 namespace {
 
@@ -36,7 +38,7 @@ Obstacle Obstacle::box(const std::string& name, const Eigen::Vector3d& center, c
                        const Eigen::Vector3d& half_extents, const ContactMaterial& material) {
   const std::string where = obstacleWhere(name);
   requireFinite(center, where, "center");
-  if (!rotation.allFinite() || !(rotation.transpose() * rotation).isIdentity(1e-9) || rotation.determinant() < 0.0)
+  if (!isRotation(rotation))
     throw std::invalid_argument(where + ": rotation is not a rotation matrix (orthonormal, det +1)");
   for (int i = 0; i < 3; ++i)
     if (!(std::isfinite(half_extents(i)) && half_extents(i) > 0.0))

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "cfmpc/spatial/rotation.hpp"
+
 namespace cfmpc {
 
 struct Reference {
@@ -61,7 +63,7 @@ class PiecewiseTrajectory : public ReferenceTrajectory {
       if (!s.from.allFinite() || !s.to.allFinite() || !s.center.allFinite() || !s.contact_force.allFinite() ||
           !std::isfinite(s.radius) || !std::isfinite(s.laps) || !std::isfinite(s.phase))
         throw std::invalid_argument(where + ": non-finite value");
-      if (!(s.orientation.transpose() * s.orientation).isIdentity(1e-9) || s.orientation.determinant() < 0.0)
+      if (!isRotation(s.orientation))
         throw std::invalid_argument(where + ": orientation is not a rotation matrix");
     }
   }

@@ -14,6 +14,7 @@
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/ocp/cost.hpp"
 #include "cfmpc/ocp/costs/cost_checks.hpp"
+#include "cfmpc/spatial/rotation.hpp"
 #include "cfmpc/spatial/so3.hpp"
 
 namespace cfmpc {
@@ -35,10 +36,11 @@ class FrameOrientationCost : public Cost {
   // R_des, world frame. Throws std::invalid_argument if it is not a rotation to 1e-9.
   void setReference(const Eigen::Matrix3d& reference) {
     detail::requireFinite(name(), "reference rotation", reference);
-    const double defect = (reference.transpose() * reference - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-    if (defect > 1e-9 || reference.determinant() < 0.0)
+    if (!isRotation(reference)) {
+      const double defect = (reference.transpose() * reference - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
       detail::throwCostArgument(name(), "reference is not a rotation: |RᵀR − I| = " + detail::formatNumber(defect) +
                                             ", det R = " + detail::formatNumber(reference.determinant()));
+    }
     reference_ = reference;
   }
   const Eigen::Matrix3d& reference() const { return reference_; }
