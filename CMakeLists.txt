@@ -48,6 +48,7 @@ add_library(cfmpc
   src/sim/contact_material.cpp
   src/sim/convex_penetration.cpp
   src/sim/human_hand.cpp
+  src/sim/model_errors.cpp
   src/sim/obstacle.cpp
   src/sim/penetration.cpp
   src/sim/rigid_body_plant.cpp
@@ -63,6 +64,28 @@ target_compile_features(cfmpc PUBLIC cxx_std_17)
 target_link_libraries(cfmpc PUBLIC Eigen3::Eigen Threads::Threads PRIVATE urdfdom::urdfdom_model ${console_bridge_LIBRARIES})
 target_compile_options(cfmpc PRIVATE ${cfmpc_warnings})
 set_target_properties(cfmpc PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# cfmpc::mujoco — a second plant on MuJoCo's physics (sim/plant.hpp's interface), when MuJoCo is
+# found. Its headers do not include MuJoCo's; cfmpc::cfmpc does not need it.
+option(CFMPC_WITH_MUJOCO "Build cfmpc::mujoco (the MuJoCo plant) when find_package(mujoco) finds MuJoCo" ON)
+set(CFMPC_HAVE_MUJOCO OFF)
+if(CFMPC_WITH_MUJOCO)
+  find_package(mujoco QUIET)
+  if(mujoco_FOUND)
+    set(CFMPC_HAVE_MUJOCO ON)
+  else()
+    message(STATUS "cfmpc: MuJoCo not found (Debian: libmujoco-dev), so no cfmpc::mujoco and no MuJoCo plant")
+  endif()
+endif()
+if(CFMPC_HAVE_MUJOCO)
+  add_library(cfmpc_mujoco src/mujoco/mujoco_plant.cpp)
+  add_library(cfmpc::mujoco ALIAS cfmpc_mujoco)
+  set_target_properties(cfmpc_mujoco PROPERTIES EXPORT_NAME mujoco VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  target_link_libraries(cfmpc_mujoco PUBLIC cfmpc::cfmpc PRIVATE mujoco::mujoco)
+  target_compile_options(cfmpc_mujoco PRIVATE ${cfmpc_warnings})
+  # Offscreen images of a MuJoCo run (cfmpc_scenario --render), where EGL is found; not installed.
+  include(cmake/CfmpcMujocoRender.cmake)
+endif()
 
 # cfmpc::scenario — the experiment (paper §IV): scenario files (yaml-cpp), the closed-loop runner
 # over a sim::Plant, its log, metrics, summary and gnuplot plots. Above both sim/ and mpc/.
@@ -80,6 +103,10 @@ add_library(cfmpc::scenario ALIAS cfmpc_scenario_library)
 set_target_properties(cfmpc_scenario_library PROPERTIES
   OUTPUT_NAME cfmpc_scenario EXPORT_NAME scenario VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(cfmpc_scenario_library PUBLIC cfmpc::cfmpc PRIVATE yaml-cpp urdfdom::urdfdom_model)
+if(CFMPC_HAVE_MUJOCO)
+  target_link_libraries(cfmpc_scenario_library PRIVATE cfmpc::mujoco)
+  target_compile_definitions(cfmpc_scenario_library PRIVATE CFMPC_HAVE_MUJOCO)
+endif()
 target_compile_options(cfmpc_scenario_library PRIVATE ${cfmpc_warnings})
 
 # The robot models and the scenario files ship with the package, in the source tree's relative
@@ -90,12 +117,20 @@ set(CFMPC_SOURCE_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
 # The scenario runner (paper §IV): cfmpc_scenario FILE [--no-contact-feedback] [--out DIR] [--set KEY=VALUE]...
 add_executable(cfmpc_scenario src/tools/cfmpc_scenario.cpp)
 target_link_libraries(cfmpc_scenario PRIVATE cfmpc::scenario)
+if(CFMPC_HAVE_MUJOCO_RENDER)
+  target_link_libraries(cfmpc_scenario PRIVATE cfmpc::mujoco cfmpc_mujoco_render)
+  target_compile_definitions(cfmpc_scenario PRIVATE CFMPC_HAVE_MUJOCO_RENDER)
+endif()
 target_compile_options(cfmpc_scenario PRIVATE ${cfmpc_warnings})
 file(RELATIVE_PATH CFMPC_LIB_DIR_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
 set_target_properties(cfmpc_scenario PROPERTIES INSTALL_RPATH "$ORIGIN/${CFMPC_LIB_DIR_FROM_BIN}")
 
 install(TARGETS cfmpc_scenario RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-foreach(target_and_set cfmpc:cfmpcTargets cfmpc_scenario_library:cfmpcScenarioTargets)
+set(cfmpc_export_sets cfmpc:cfmpcTargets cfmpc_scenario_library:cfmpcScenarioTargets)
+if(CFMPC_HAVE_MUJOCO)
+  list(INSERT cfmpc_export_sets 1 cfmpc_mujoco:cfmpcMujocoTargets)
+endif()
+foreach(target_and_set ${cfmpc_export_sets})
   string(REPLACE ":" ";" target_and_set ${target_and_set})
   list(GET target_and_set 0 target)
   list(GET target_and_set 1 export_set)

@@ -5,12 +5,14 @@
 #                                           cfmpc_scenario, run a scenario and plot it
 #   scripts/install-dependencies.sh        (or `all`) that, and what the tests need: GoogleTest and
 #                                           Google Benchmark, the reference implementations (Orocos
-#                                           KDL, MuJoCo), clang and its libFuzzer runtime
+#                                           KDL), MuJoCo and EGL with Mesa's software rasterizer (the
+#                                           MuJoCo plant and its headless rendering), clang and its
+#                                           libFuzzer runtime
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 what=${1:-all}
 main_packages=(build-essential cmake libeigen3-dev liburdfdom-dev libconsole-bridge-dev libyaml-cpp-dev gnuplot-nox)
-test_packages=(libgtest-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev libqhull-dev clang libclang-rt-14-dev)
+test_packages=(libgtest-dev libbenchmark-dev liborocos-kdl-dev libmujoco-dev libqhull-dev libegl-dev libgl1-mesa-dri clang libclang-rt-14-dev)
 case "$what" in
   main) packages=("${main_packages[@]}") ;;
   all) packages=("${main_packages[@]}" "${test_packages[@]}") ;;

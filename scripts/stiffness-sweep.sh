@@ -8,6 +8,8 @@
 # material it cannot integrate and says how many sub-steps it needs).
 #
 #   scripts/stiffness-sweep.sh [BUILD_DIR] [OUT_DIR]      # defaults: build, out/stiffness-sweep
+#   PLANT=mujoco scripts/stiffness-sweep.sh ...           # on the MuJoCo plant, and its own rigid
+#                                                         # contact (stiffness: mujoco_default) too
 #
 # Writes OUT_DIR/<damping>_<stiffness>_{feedback,no_feedback}/ (summary.json, log.csv), the table
 # OUT_DIR/sweep.md and the plot OUT_DIR/stiffness_sweep.png (gnuplot).
@@ -17,6 +19,7 @@ build=${1:-build}
 out=${2:-out/stiffness-sweep}
 mkdir -p "$out"
 scenario=examples/scenarios/obstacle.yaml
+plant=${PLANT:-builtin}
 
 sub_steps() {  # stiffness damping-convention → plant sub-steps per 1 ms
   case "$1:$2" in
@@ -38,7 +41,7 @@ for convention in ratio fixed; do
       dir="$out/${convention}_${k}_${feedback}"
       flags=()
       [ "$feedback" = no_feedback ] && flags+=(--no-contact-feedback)
-      "$build/cfmpc_scenario" "$scenario" "${flags[@]}" --out "$dir" --no-plots \
+      "$build/cfmpc_scenario" "$scenario" --plant "$plant" "${flags[@]}" --out "$dir" --no-plots \
         --set "world.obstacles.0.material.stiffness=$k" --set "world.obstacles.0.material.damping=$d" \
         --set "plant.sub_steps=$(sub_steps "$k" "$convention")" --set log_every=2 > "$dir.txt" 2>&1 ||
         { echo "failed: $dir (see $dir.txt)"; cat "$dir.txt"; exit 1; }
@@ -46,6 +49,17 @@ for convention in ratio fixed; do
     done
   done
 done
+if [ "$plant" = mujoco ]; then
+  for feedback in feedback no_feedback; do
+    dir="$out/rigid_default_${feedback}"
+    flags=()
+    [ "$feedback" = no_feedback ] && flags+=(--no-contact-feedback)
+    "$build/cfmpc_scenario" "$scenario" --plant mujoco "${flags[@]}" --out "$dir" --no-plots \
+      --set "world.obstacles.0.material={stiffness: mujoco_default}" --set log_every=2 > "$dir.txt" 2>&1 ||
+      { echo "failed: $dir (see $dir.txt)"; cat "$dir.txt"; exit 1; }
+    echo "MuJoCo's rigid default $feedback: $(grep -o 'onset on link.*' "$dir.txt" || echo 'no contact')"
+  done
+fi
 /usr/bin/python3 scripts/stiffness_sweep_report.py "$out"
 if command -v gnuplot > /dev/null; then
   (cd "$out" && gnuplot stiffness_sweep.gp) && echo "wrote $out/stiffness_sweep.png"

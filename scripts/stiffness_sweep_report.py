@@ -47,6 +47,17 @@ def main(out):
                          f"| {o['max_after_impact_N']:.2f} | {o['contacts_made']} | {o['losses_after_settling']} "
                          f"| {statuses(s)} | {verdict(s)} | {n['max_contact_force_N']:.1f} |")
         lines.append("")
+    if os.path.isdir(os.path.join(out, "rigid_default_feedback")):  # PLANT=mujoco
+        s, n = (json.load(open(os.path.join(out, f"rigid_default_{f}", "summary.json"))) for f in ("feedback", "no_feedback"))
+        o = s["onset"]
+        lines.append("MuJoCo's own rigid contact (solref 0.02 s, ratio 1; solimp 0.9–0.95):\n")
+        lines.append("| approach [mm/s] | impact, first 50 ms [N] | after it [N] | contacts made | lost after 0.5 s "
+                     "| statuses | | without feedback: max [N] |")
+        lines.append("|---|---|---|---|---|---|---|---|")
+        lines.append(f"| {1e3 * o['approach_speed_m_s']:.1f} | {o['impact_peak_N']:.1f} | {o['max_after_impact_N']:.2f} "
+                     f"| {o['contacts_made']} | {o['losses_after_settling']} | {statuses(s)} | {verdict(s)} "
+                     f"| {n['max_contact_force_N']:.1f} |")
+        lines.append("")
     with open(os.path.join(out, "sweep.md"), "w") as f:
         f.write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -59,6 +59,16 @@ add_subdirectory(solver)
 add_subdirectory(sim)
 add_subdirectory(mpc)
 add_subdirectory(scenarios)
+# The MuJoCo plant (cfmpc::mujoco), where MuJoCo is found; without it these tests are not built, and
+# the configure step says so.
+if(CFMPC_HAVE_MUJOCO)
+  include(mujoco/plant_tests.cmake)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/CMakeLists.txt)
+    add_subdirectory(mujoco)
+  endif()
+else()
+  message(STATUS "cfmpc: MuJoCo not found, so the MuJoCo plant's tests (label mujoco) are not built")
+endif()
 
 # scripts/test-sanitized.sh names the test binaries it runs under ASan+UBSan in
 # CFMPC_SANITIZED_TARGETS; one target depending on all of them lets make build them in parallel

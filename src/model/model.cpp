@@ -46,6 +46,16 @@ Model Model::withGravity(const Eigen::Vector3d& gravity) const {
   return copy;
 }
 
+Model Model::withLinkInertia(int k, const Inertia& inertia) const {
+  const std::string where = "model '" + name_ + "', link " + std::to_string(k);
+  if (k < 1 || k > nq()) throw std::invalid_argument(where + ": expected a moving link 1.." + std::to_string(nq()));
+  if (const char* defect = inertiaDefect(inertia)) throw std::invalid_argument(where + ": " + defect);
+  if (!(inertia.mass > 0.0)) throw std::invalid_argument(where + ": a moving link needs a positive mass");
+  Model copy = *this;
+  copy.links_[static_cast<size_t>(k)].inertia = inertia;
+  return copy;
+}
+
 ModelBuilder::ModelBuilder(std::string model_name, std::string base_name) {
   model_.name_ = std::move(model_name);
   Link base;

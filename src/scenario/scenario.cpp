@@ -147,6 +147,13 @@ class Field {
     return v;
   }
   Eigen::Vector3d vector3(const std::string& unit = "") const { return vector(3, unit); }
+  // One number >= 0 for every joint, or a list of `size` of them.
+  Eigen::VectorXd jointValues(int size, const std::string& unit) const {
+    const std::string expected = "a finite number >= 0" + unit + " for every joint, or a list of " + std::to_string(size) + " of them";
+    Eigen::VectorXd v = node_.IsScalar() ? Eigen::VectorXd::Constant(size, number(expected)) : vector(size, unit);
+    if ((v.array() < 0.0).any()) fail(expected);
+    return v;
+  }
 
  private:
   std::string child(const std::string& name) const { return key_.empty() ? name : key_ + "." + name; }
@@ -302,12 +309,20 @@ MotionWeights readWeights(const Field& f) {
   return w;
 }
 
-ContactMaterial readMaterial(const Field& f) {
+// `stiffness: mujoco_default` is MuJoCo's own rigid contact (ContactMaterial::engine_default); a
+// material that names no friction_coefficient takes `default_friction`, the engine's.
+ContactMaterial readMaterial(const Field& f, double default_friction) {
   f.expectMap({"stiffness", "damping", "friction_coefficient", "friction_regularization_velocity"});
   ContactMaterial m;
-  m.stiffness = f["stiffness"].positive(" N/m");
+  const Field stiffness = f["stiffness"];
+  if (stiffness.text("a finite number > 0 N/m, or mujoco_default") == "mujoco_default") {
+    m.engine_default = true;
+    if (f.has("damping")) f["damping"].fail("no damping with stiffness: mujoco_default (MuJoCo's own contact has its own)");
+  } else {
+    m.stiffness = stiffness.positive(" N/m, or mujoco_default");
+  }
   if (f.has("damping")) m.damping = f["damping"].nonNegative(" N s/m");
-  if (f.has("friction_coefficient")) m.friction_coefficient = f["friction_coefficient"].nonNegative("");
+  m.friction_coefficient = f.has("friction_coefficient") ? f["friction_coefficient"].nonNegative("") : default_friction;
   if (f.has("friction_regularization_velocity"))
     m.friction_regularization_velocity = f["friction_regularization_velocity"].positive(" m/s");
   return m;
@@ -481,10 +496,10 @@ void readReference(const Field& f, const Model& model, Scenario& s) {
 // An obstacle's `type` in a file; a box and a sphere are both Obstacle::Kind::Solid.
 enum class ObstacleType { Plane, Box, Sphere };
 
-Obstacle readObstacle(const Field& f) {
+Obstacle readObstacle(const Field& f, double default_friction) {
   f.expectMap({"name", "type", "center", "point", "normal", "half_extents", "rpy", "radius", "material"});
   const std::string name = f["name"].text("a name");
-  const ContactMaterial material = readMaterial(f["material"]);
+  const ContactMaterial material = readMaterial(f["material"], default_friction);
   switch (f["type"].choice<ObstacleType>({{"plane", ObstacleType::Plane}, {"box", ObstacleType::Box}, {"sphere", ObstacleType::Sphere}})) {
     case ObstacleType::Plane: {
       const Eigen::Vector3d normal = f["normal"].vector3();
@@ -503,12 +518,12 @@ Obstacle readObstacle(const Field& f) {
   f.fail("an obstacle");
 }
 
-ScenarioHand readHand(const Field& f, const Model& model) {
+ScenarioHand readHand(const Field& f, const Model& model, double default_friction) {
   f.expectMap({"link", "radius", "material", "interpolation", "path"});
   ScenarioHand h;
   h.link = readLink(f["link"], model);
   h.radius = f["radius"].positive(" m");
-  h.material = readMaterial(f["material"]);
+  h.material = readMaterial(f["material"], default_friction);
   if (f.has("interpolation"))
     h.interpolation = f["interpolation"].choice<HandInterpolation>({{"smooth", HandInterpolation::Smooth}, {"linear", HandInterpolation::Linear}});
   double previous = -std::numeric_limits<double>::infinity();
@@ -547,6 +562,44 @@ void readPhases(const Field& f, const Model& model, Scenario& s) {
   }
 }
 
+// plant: the engine, its sub-steps, and the model errors only the plant sees (sim/model_errors.hpp).
+void readPlant(const Field& p, const Model& model, Scenario& s) {
+  p.expectMap({"engine", "sub_steps", "joint_damping", "armature", "friction_loss", "mass_scale", "payload", "mujoco"});
+  const int n = model.nv();
+  if (p.has("engine")) s.plant_engine = p["engine"].choice<PlantEngine>({{"builtin", PlantEngine::Builtin}, {"mujoco", PlantEngine::Mujoco}});
+  if (p.has("sub_steps")) s.simulator.plant.sub_steps = p["sub_steps"].integerIn(1, kMaxSubSteps);
+  ModelErrors& e = s.model_errors;
+  if (p.has("joint_damping")) e.joint_damping = p["joint_damping"].jointValues(n, " N m s/rad");
+  if (p.has("armature")) e.armature = p["armature"].jointValues(n, " kg m^2");
+  if (p.has("friction_loss")) e.friction_loss = p["friction_loss"].jointValues(n, " N m");
+  if (p.has("mass_scale")) {
+    e.mass_scale = p["mass_scale"].positive("");
+    if (e.mass_scale > 10.0) p["mass_scale"].fail("a number in (0, 10]");
+  }
+  if (p.has("payload")) {
+    const Field payload = p["payload"];
+    payload.expectMap({"mass", "center", "frame"});
+    e.payload_mass = payload["mass"].nonNegative(" kg");
+    if (payload.has("center")) e.payload_center = payload["center"].vector3(" m");
+    e.payload_frame = payload.has("frame") ? payload["frame"].text("a frame of the model") : s.controller.ocp.end_effector_frame;
+    if (payload.has("frame") && !model.hasFrame(e.payload_frame)) payload["frame"].fail("a frame of the model '" + model.name() + "'");
+  }
+  if (p.has("mujoco")) {
+    const Field m = p["mujoco"];
+    m.expectMap({"impedance"});
+    if (m.has("impedance")) {
+      s.mujoco_impedance = m["impedance"].number("a number in [0.01, 0.99]");
+      if (!(s.mujoco_impedance >= 0.01 && s.mujoco_impedance <= 0.99)) m["impedance"].fail("a number in [0.01, 0.99]");
+    }
+  }
+  // The built-in plant's joint model has viscous damping only (sim/rigid_body_plant.hpp).
+  if (s.plant_engine == PlantEngine::Builtin) {
+    for (const char* key : {"armature", "friction_loss"})
+      if (p.has(key) && (p[key].jointValues(n, "").array() > 0.0).any())
+        p[key].fail("0 on the built-in plant, which does not model it (plant.engine: mujoco does)");
+  }
+}
+
 Scenario convert(const Field& root, const std::string& file) {
   root.expectMap({"name", "model", "duration", "initial_q", "initial_v", "controller", "reference", "world", "feedback",
                   "plant", "metrics", "log_every"});
@@ -580,38 +633,30 @@ Scenario convert(const Field& root, const std::string& file) {
       c.seed = static_cast<std::uint64_t>(seed);
     }
   }
-  if (root.has("plant")) {
-    const Field p = root["plant"];
-    p.expectMap({"sub_steps", "joint_damping"});
-    if (p.has("sub_steps")) {
-      s.simulator.plant.sub_steps = p["sub_steps"].integerIn(1, kMaxSubSteps);
-    }
-    if (p.has("joint_damping")) {
-      const Eigen::VectorXd d = p["joint_damping"].vector(n, " N m s/rad");
-      if ((d.array() < 0.0).any()) p["joint_damping"].fail(std::to_string(n) + " numbers >= 0 N m s/rad");
-      s.simulator.plant.joint_damping = d;
-    }
-  }
-  // After the plant: each material must be stable at its sub-step (the simulator's check, here with the key).
+  if (root.has("plant")) readPlant(root["plant"], model, s);
+  // After the plant: on the built-in one each material must be stable at its sub-step (the
+  // simulator's check, here with the key); MuJoCo's contacts are its own (mujoco_plant_settings.hpp).
   const double sub_step = s.simulator.plant.control_period / s.simulator.plant.sub_steps;
   const auto stable = [&](const Field& material, const ContactMaterial& m, const std::string& owner) {
+    if (s.plant_engine != PlantEngine::Builtin) return;
     try {
       checkContactStability(m, owner, sub_step, s.simulator);
     } catch (const std::invalid_argument& e) {
       material.fail(std::string("a material the plant's sub-step integrates (") + e.what() + ")");
     }
   };
+  const double default_friction = s.plant_engine == PlantEngine::Mujoco ? 1.0 : 0.0;
   if (root.has("world")) {
     const Field w = root["world"];
     w.expectMap({"obstacles", "hands"});
     if (w.has("obstacles"))
       for (const Field& o : w["obstacles"].items("a list of obstacles")) {
-        s.obstacles.push_back(readObstacle(o));
+        s.obstacles.push_back(readObstacle(o, default_friction));
         stable(o["material"], s.obstacles.back().material, "obstacle '" + s.obstacles.back().name + "'");
       }
     if (w.has("hands"))
       for (const Field& h : w["hands"].items("a list of hands")) {
-        s.hands.push_back(readHand(h, model));
+        s.hands.push_back(readHand(h, model, default_friction));
         stable(h["material"], s.hands.back().material, "human hand " + std::to_string(s.hands.size() - 1));
       }
   }

@@ -14,6 +14,7 @@ ScenarioMetrics::ScenarioMetrics(const Scenario& scenario, const Model& model, l
   running_.name = scenario.name;
   running_.contact_feedback = scenario.controller.use_contact_feedback;
   running_.update_mode = toString(scenario.update_mode);
+  running_.plant = toString(scenario.plant_engine);
   for (int k : scenario.body_links) body_[static_cast<size_t>(k)] = true;
   solve_times_.reserve(static_cast<size_t>(std::max(0L, periods)));
 }

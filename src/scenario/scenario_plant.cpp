@@ -2,14 +2,26 @@
 
 #include "cfmpc/scenario/scenario_plant.hpp"
 
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
 #include "cfmpc/sim/environment.hpp"
 #include "cfmpc/sim/human_hand.hpp"
 #include "cfmpc/sim/simulator.hpp"
+#ifdef CFMPC_HAVE_MUJOCO
+#include "cfmpc/mujoco/mujoco_plant.hpp"
+#endif
 
 namespace cfmpc {
+
+bool mujocoPlantAvailable() {
+#ifdef CFMPC_HAVE_MUJOCO
+  return true;
+#else
+  return false;
+#endif
+}
 
 std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
   std::vector<HumanHand> hands;
@@ -17,7 +29,24 @@ std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
     hands.emplace_back(model, h.link, h.radius, h.material, h.path, h.interpolation);
     if (h.relative_to_link) hands.back().setRelativeToLink(h.point_in_link, h.anchor_time);
   }
-  return std::make_unique<Simulator>(model, Environment(scenario.obstacles), std::move(hands), scenario.simulator);
+  if (scenario.plant_engine == PlantEngine::Mujoco) {
+#ifdef CFMPC_HAVE_MUJOCO
+    MujocoPlantSettings settings;
+    settings.control_period = scenario.simulator.plant.control_period;
+    settings.sub_steps = scenario.simulator.plant.sub_steps;
+    settings.impedance = scenario.mujoco_impedance;
+    settings.model_errors = scenario.model_errors;
+    settings.feedback = scenario.simulator.feedback;
+    return std::make_unique<MujocoPlant>(model, scenario.model_path, Environment(scenario.obstacles), std::move(hands),
+                                         settings);
+#else
+    throw std::invalid_argument(scenario.file + ": plant.engine: mujoco, but this cfmpc was built without MuJoCo "
+                                "(install libmujoco-dev and configure again)");
+#endif
+  }
+  SimulatorSettings settings = scenario.simulator;
+  settings.model_errors = scenario.model_errors;
+  return std::make_unique<Simulator>(model, Environment(scenario.obstacles), std::move(hands), settings);
 }
 
 }  // namespace cfmpc

@@ -36,7 +36,7 @@ const PhaseSummary* ScenarioSummary::phase(const std::string& phase_name) const 
 std::string toJson(const ScenarioSummary& s) {
   std::ostringstream j;
   j << "{\n  \"name\": " << quoted(s.name) << ",\n  \"contact_feedback\": " << (s.contact_feedback ? "true" : "false")
-    << ",\n  \"update_mode\": " << quoted(s.update_mode) << ",\n  \"duration_s\": " << number(s.duration)
+    << ",\n  \"update_mode\": " << quoted(s.update_mode) << ",\n  \"plant\": " << quoted(s.plant) << ",\n  \"duration_s\": " << number(s.duration)
     << ",\n  \"max_contact_force_N\": " << number(s.max_contact_force_N)
     << ",\n  \"max_contact_force_link\": " << s.max_contact_force_link
     << ",\n  \"max_contact_force_time_s\": " << number(s.max_contact_force_time_s)
@@ -70,7 +70,7 @@ std::string toText(const ScenarioSummary& s) {
   std::ostringstream t;
   t << std::fixed << std::setprecision(2);
   t << s.name << (s.contact_feedback ? " (with contact feedback, " : " (without contact feedback, ") << s.update_mode
-    << "), " << s.duration << " s simulated" << (s.plant_failed ? " — STOPPED: the plant failed" : "") << "\n";
+    << ", " << s.plant << " plant), " << s.duration << " s simulated" << (s.plant_failed ? " — STOPPED: the plant failed" : "") << "\n";
   t << "  max contact force on the body: " << s.max_contact_force_N << " N";
   if (s.max_contact_force_link > 0) t << " (link " << s.max_contact_force_link << " at " << s.max_contact_force_time_s << " s)";
   if (std::isfinite(s.first_contact_time_s)) t << ", first contact at " << s.first_contact_time_s << " s";

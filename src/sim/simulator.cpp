@@ -12,6 +12,24 @@
 namespace cfmpc {
 namespace {
 
+// The arm integrator's settings with the model errors' damping; throws on errors it cannot model.
+RigidBodyPlantSettings plantSettingsFor(const Model& model, const SimulatorSettings& settings) {
+  const ModelErrors& e = settings.model_errors;
+  e.validate(model, "SimulatorSettings.model_errors");
+  for (const auto& [values, name] : {std::pair<const Eigen::VectorXd&, const char*>{e.armature, "armature"},
+                                     std::pair<const Eigen::VectorXd&, const char*>{e.friction_loss, "friction_loss"}})
+    if ((values.array() > 0.0).any())
+      throw std::invalid_argument(std::string("SimulatorSettings.model_errors: ") + name +
+                                  " is not modelled by the built-in plant (the MuJoCo plant models it); expected none or 0");
+  RigidBodyPlantSettings s = settings.plant;
+  if (e.joint_damping.size() != 0) s.joint_damping = e.joint_damping;
+  return s;
+}
+
+Model truthOf(const Model& model, const SimulatorSettings& settings) {
+  return settings.model_errors.hasMassErrors() ? withMassErrors(model, settings.model_errors) : model;
+}
+
 ContactFeedbackChannelSettings channelSettingsFor(const SimulatorSettings& settings) {
   ContactFeedbackChannelSettings s = settings.feedback;
   s.update_period = settings.plant.control_period;
@@ -22,6 +40,9 @@ ContactFeedbackChannelSettings channelSettingsFor(const SimulatorSettings& setti
 
 void checkContactStability(const ContactMaterial& material, const std::string& where, double sub_step,
                            const SimulatorSettings& settings) {
+  if (material.engine_default)
+    throw std::invalid_argument(where + ": its material is the engine's own rigid contact (stiffness: mujoco_default), "
+                                "which only the MuJoCo plant has; the built-in plant needs a stiffness in N/m");
   const double bound = semiImplicitEulerStepBound(material.stiffness, material.damping, settings.smallest_effective_mass);
   if (sub_step > bound / settings.stability_margin) {
     const double period = settings.plant.control_period;
@@ -43,7 +64,8 @@ void checkContactStability(const ContactMaterial& material, const std::string& w
 Simulator::Simulator(const Model& model, Environment environment, std::vector<HumanHand> hands,
                      const SimulatorSettings& settings)
     : settings_(settings),
-      plant_(model, settings.plant),
+      model_(model),
+      plant_(truthOf(model, settings), plantSettingsFor(model, settings)),
       environment_(std::move(environment)),
       hands_(std::move(hands)),
       contacts_(model),

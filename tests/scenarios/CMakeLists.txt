@@ -21,7 +21,7 @@ add_test(NAME ScenarioBinary.BadFileExitsWithTheMessage
          COMMAND ${CMAKE_COMMAND} -DRUNNER=$<TARGET_FILE:cfmpc_scenario>
                  -DSCENARIO=${PROJECT_SOURCE_DIR}/examples/scenarios/obstacle.yaml -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_bad_file
                  "-DFROM=material: {stiffness: 1.0e4" "-DTO=material: {stiffness: -100"
-                 "-DEXPECTED=key 'world.obstacles.0.material.stiffness': expected a finite number > 0 N/m, got '-100'"
+                 "-DEXPECTED=key 'world.obstacles.0.material.stiffness': expected a finite number > 0 N/m, or mujoco_default, got '-100'"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_file_test.cmake)
 
 # The soak (issue 7, item 7): hybrid.yaml with random human presses, a simulated minute here; the
@@ -33,3 +33,9 @@ target_link_libraries(cfmpc_soak PRIVATE cfmpc::scenario)
 target_include_directories(cfmpc_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cfmpc_soak PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 target_compile_options(cfmpc_soak PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+
+# The same figures on the MuJoCo plant, where cfmpc is built with it (label mujoco).
+if(CFMPC_HAVE_MUJOCO)
+  cfmpc_add_test(test_scenario_figures_mujoco test_scenario_figures_mujoco.cpp LIBS cfmpc::scenario LABELS mujoco)
+  target_compile_definitions(test_scenario_figures_mujoco PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+endif()

@@ -69,6 +69,37 @@ TEST(ScenarioLoader, ReadsAValidFile) {
   EXPECT_EQ(s.update_mode, UpdateMode::LockStep);
 }
 
+// plant: the engine sets the friction a material without friction_coefficient gets; the model
+// errors take one number for every joint or one per joint.
+TEST(ScenarioLoader, ReadsThePlantAndItsModelErrors) {
+  const std::string path = writeFile("valid_plant", kValid);
+  const Scenario builtin = loadScenario(path, {"world.obstacles.0.material.friction_coefficient=0.3"});
+  EXPECT_EQ(builtin.plant_engine, PlantEngine::Builtin);
+  EXPECT_DOUBLE_EQ(builtin.obstacles[0].material.friction_coefficient, 0.3);
+  EXPECT_DOUBLE_EQ(loadScenario(path).obstacles[0].material.friction_coefficient, 0.0);
+  const std::string with_plant = writeFile("valid_mujoco", replaced(kValid, "metrics:", R"(plant:
+  engine: mujoco
+  joint_damping: 0.5
+  armature: [0.1, 0.1, 0.1, 0.05, 0.05, 0.05, 0.05]
+  friction_loss: 0.5
+  mass_scale: 1.05
+  payload: {mass: 0.8, center: [0.0, 0.0, 0.05]}
+  mujoco: {impedance: 0.3}
+metrics:)"));
+  const Scenario s = loadScenario(with_plant, {"world.obstacles.0.material={stiffness: mujoco_default}"});
+  EXPECT_EQ(s.plant_engine, PlantEngine::Mujoco);
+  EXPECT_DOUBLE_EQ(s.obstacles[0].material.friction_coefficient, 1.0);  // MuJoCo's default
+  EXPECT_TRUE(s.obstacles[0].material.engine_default);
+  EXPECT_EQ(s.model_errors.joint_damping, Eigen::VectorXd::Constant(7, 0.5));
+  EXPECT_DOUBLE_EQ(s.model_errors.armature(3), 0.05);
+  EXPECT_EQ(s.model_errors.friction_loss, Eigen::VectorXd::Constant(7, 0.5));
+  EXPECT_DOUBLE_EQ(s.model_errors.mass_scale, 1.05);
+  EXPECT_DOUBLE_EQ(s.model_errors.payload_mass, 0.8);
+  EXPECT_EQ(s.model_errors.payload_frame, "lwr_flange");  // the controller's end-effector frame
+  EXPECT_DOUBLE_EQ(s.model_errors.payload_center.z(), 0.05);
+  EXPECT_DOUBLE_EQ(s.mujoco_impedance, 0.3);
+}
+
 TEST(ScenarioLoader, OverridesChangeTheTreeBeforeConversion) {
   const std::string path = writeFile("valid_with_overrides", kValid);
   const Scenario s = loadScenario(path, {"world.obstacles.0.center.x=0.45", "controller.barrier.form=paper",
@@ -170,7 +201,26 @@ INSTANTIATE_TEST_SUITE_P(
                   "- {kind: circle, start: 0.0, end: 1.0, center: [0.0, 0.0, 0.0], radius: 0.1, axis_u: [0.0, 0.0, 1.0]}",
                   "reference.segments.0.axis_w", "expected axis_u and axis_w orthonormal, got nothing"},
         ErrorCase{"segment_key_of_another_kind", "position: [0.0, 0.0, 0.0]}", "position: [0.0, 0.0, 0.0], radius: 0.1}",
-                  "reference.segments.0.radius", "no 'radius' in a segment of this kind"}),
+                  "reference.segments.0.radius", "no 'radius' in a segment of this kind"},
+        // The plant's engine and its model errors.
+        ErrorCase{"unknown_engine", "metrics:", "plant: {engine: bullet}\nmetrics:", "plant.engine",
+                  "expected one of builtin, mujoco, got 'bullet'"},
+        ErrorCase{"armature_on_the_builtin_plant", "metrics:", "plant: {armature: 0.05}\nmetrics:", "plant.armature",
+                  "expected 0 on the built-in plant, which does not model it"},
+        ErrorCase{"engine_default_on_the_builtin_plant", "stiffness: 1.0e4, damping: 50.0", "stiffness: mujoco_default",
+                  "world.obstacles.0.material", "only the MuJoCo plant has"},
+        ErrorCase{"engine_default_with_damping", "stiffness: 1.0e4, damping: 50.0", "stiffness: mujoco_default, damping: 50.0",
+                  "world.obstacles.0.material.damping", "expected no damping with stiffness: mujoco_default"},
+        ErrorCase{"negative_friction_loss", "metrics:", "plant: {engine: mujoco, friction_loss: -0.5}\nmetrics:",
+                  "plant.friction_loss", "expected a finite number >= 0 N m for every joint, or a list of 7 of them"},
+        ErrorCase{"joint_damping_of_wrong_size", "metrics:", "plant: {joint_damping: [0.5, 0.5]}\nmetrics:",
+                  "plant.joint_damping", "expected a list of 7 finite numbers N m s/rad"},
+        ErrorCase{"mass_scale_out_of_range", "metrics:", "plant: {mass_scale: 20}\nmetrics:", "plant.mass_scale",
+                  "expected a number in (0, 10]"},
+        ErrorCase{"unknown_payload_frame", "metrics:", "plant: {payload: {mass: 1.0, frame: tool0}}\nmetrics:",
+                  "plant.payload.frame", "expected a frame of the model"},
+        ErrorCase{"impedance_out_of_range", "metrics:", "plant: {engine: mujoco, mujoco: {impedance: 1.5}}\nmetrics:",
+                  "plant.mujoco.impedance", "expected a number in [0.01, 0.99]"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
 TEST(ScenarioLoader, OverrideErrorsNameTheKey) {

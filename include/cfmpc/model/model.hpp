@@ -79,6 +79,9 @@ class Model {
 
   // A copy with another gravity vector (world frame, m/s²).
   Model withGravity(const Eigen::Vector3d& gravity) const;
+  // A copy in which moving link k (1..n) has `inertia` (its frame). Throws std::invalid_argument on
+  // a link out of range or an inertia ModelBuilder::addLink would reject.
+  Model withLinkInertia(int k, const Inertia& inertia) const;
 
  private:
   friend class ModelBuilder;

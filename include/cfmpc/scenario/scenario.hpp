@@ -25,6 +25,7 @@
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
 #include "cfmpc/sim/human_hand.hpp"
+#include "cfmpc/sim/model_errors.hpp"
 #include "cfmpc/sim/obstacle.hpp"
 #include "cfmpc/sim/simulator.hpp"
 
@@ -35,6 +36,12 @@ enum class UpdateMode {
   LockStep,  // one update every control period, its command applied at once (no compute latency)
   RealTime,  // the command of an update started at t applies from t + solve time rounded up to the
              // next control period; the next update starts then, on the state measured then
+};
+
+// The physics a scenario runs on (`plant.engine`).
+enum class PlantEngine {
+  Builtin,  // the built-in simulator (sim/simulator.hpp)
+  Mujoco,   // MuJoCo (mujoco/mujoco_plant.hpp), where cfmpc is built with it
 };
 
 // A human hand as the file states it; the runner builds the HumanHand once the model is loaded.
@@ -77,7 +84,13 @@ struct Scenario {
   std::vector<PiecewiseTrajectory::Segment> reference;  // absolute, world frame
   std::vector<Obstacle> obstacles;
   std::vector<ScenarioHand> hands;
+  // The plant: its engine, and its settings (the built-in simulator's; the MuJoCo plant takes the
+  // control period, sub-steps and feedback channel from them too). Materials whose file gives no
+  // friction_coefficient take the engine's default: 0 (frictionless) built in, 1 in MuJoCo.
+  PlantEngine plant_engine = PlantEngine::Builtin;
   SimulatorSettings simulator;
+  ModelErrors model_errors;        // plant.{joint_damping, armature, friction_loss, mass_scale, payload}
+  double mujoco_impedance = 0.05;   // plant.mujoco.impedance (MujocoPlantSettings::impedance)
   std::vector<int> body_links;   // the links whose true contact force max_contact_force_N takes
   std::vector<ScenarioPhase> phases;
   int log_every = 10;            // control periods between rows of log.csv
@@ -90,6 +103,8 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 // whose directory a relative `model` is resolved in.
 Scenario loadScenarioFromString(const std::string& yaml, const std::string& source_name,
                                 const std::vector<std::string>& overrides = {});
+
+inline const char* toString(PlantEngine engine) { return engine == PlantEngine::Builtin ? "builtin" : "mujoco"; }
 
 inline const char* toString(UpdateMode mode) {
   return mode == UpdateMode::LockStep ? "lock_step" : "real_time";

@@ -1,7 +1,7 @@
 #pragma once
-// The plant a scenario runs on. Today the built-in simulator (sim/simulator.hpp): the scenario's
-// obstacles, its human hands and its SimulatorSettings around the arm; a MuJoCo plant will be
-// chosen here too (issue 14).
+// The plant a scenario runs on (`plant.engine`): the built-in simulator (sim/simulator.hpp) or the
+// MuJoCo plant (mujoco/mujoco_plant.hpp), with the scenario's obstacles, human hands, feedback
+// channel and model errors around the arm.
 
 #include <memory>
 
@@ -12,8 +12,11 @@
 namespace cfmpc {
 
 // A plant of `model` (the scenario's robot), not yet reset to the scenario's initial state.
-// Throws std::invalid_argument on settings the simulator rejects (a contact too stiff for the
-// sub-step, a hand on a link the model has not).
+// Throws std::invalid_argument on settings the plant rejects (a contact too stiff for the built-in
+// sub-step, a hand on a link the model has not, a URDF MuJoCo cannot read) and on the MuJoCo engine
+// where cfmpc was built without it.
 std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model);
+// Whether this build has the MuJoCo plant.
+bool mujocoPlantAvailable();
 
 }  // namespace cfmpc

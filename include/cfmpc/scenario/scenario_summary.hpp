@@ -40,6 +40,7 @@ struct ScenarioSummary {
   std::string name;
   bool contact_feedback = true;
   std::string update_mode;
+  std::string plant;  // the engine: builtin or mujoco
   double duration = 0.0;  // [s] simulated
   // The largest ‖λ‖ of a true contact on one of the scenario's body_links, over all control periods.
   double max_contact_force_N = 0.0;

@@ -16,6 +16,9 @@ struct ContactMaterial {
   double damping = 50.0;     // d [N s/m]
   double friction_coefficient = 0.0;               // μ [-]; 0: frictionless
   double friction_regularization_velocity = 0.01;  // v_s [m/s]: below it friction acts as a viscous drag
+  // The plant's own rigid contact instead of k and d: MuJoCo's default solref/solimp (mujoco_plant.hpp).
+  // The built-in plant has no rigid contact of its own and rejects such a material.
+  bool engine_default = false;
 
   // Throws std::invalid_argument naming `where` and the bad value.
   void validate(const std::string& where) const;

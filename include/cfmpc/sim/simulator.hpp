@@ -20,6 +20,7 @@
 #include "cfmpc/sim/contact_material.hpp"
 #include "cfmpc/sim/environment.hpp"
 #include "cfmpc/sim/human_hand.hpp"
+#include "cfmpc/sim/model_errors.hpp"
 #include "cfmpc/sim/plant.hpp"
 #include "cfmpc/sim/rigid_body_plant.hpp"
 #include "cfmpc/sim/true_contact.hpp"
@@ -34,6 +35,10 @@ struct SimulatorSettings {
   // mass of any contact on the LWR (rigid_body_plant.hpp); set it for another robot.
   double smallest_effective_mass = 0.05;  // [kg]
   double stability_margin = 2.0;          // [-], ≥ 1
+  // What only the plant knows: its links' masses and payload, and its joint damping (which, when
+  // given, is plant.joint_damping's). The arm integrator has no armature or friction loss: they must
+  // be empty or zero here (the MuJoCo plant models them).
+  ModelErrors model_errors;
 };
 
 class Simulator final : public Plant, private ExternalForces {
@@ -48,7 +53,8 @@ class Simulator final : public Plant, private ExternalForces {
   // One control period under `command` [N m], nv. No allocation.
   const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) override;
   const PlantStep& last() const override { return result_; }
-  const Model& model() const override { return plant_.model(); }
+  // The model the plant was built from, without the model errors: the controller's.
+  const Model& model() const override { return model_; }
   double controlPeriod() const override { return plant_.settings().control_period; }
 
   const RigidBodyPlant& plant() const { return plant_; }
@@ -64,7 +70,8 @@ class Simulator final : public Plant, private ExternalForces {
   void anchorHands(double time, const Data& kinematics);  // HumanHand::setRelativeToLink
 
   SimulatorSettings settings_;
-  RigidBodyPlant plant_;
+  Model model_;
+  RigidBodyPlant plant_;  // of the model with the mass errors
   Environment environment_;
   std::vector<HumanHand> hands_;
   TrueContacts contacts_;

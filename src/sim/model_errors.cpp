@@ -1,0 +1,62 @@
+// See cfmpc/sim/model_errors.hpp.
+
+#include "cfmpc/sim/model_errors.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace cfmpc {
+namespace {
+
+void checkJointVector(const Model& model, const Eigen::VectorXd& values, const char* name, const std::string& where) {
+  if (values.size() == 0) return;
+  if (values.size() != model.nv())
+    throw std::invalid_argument(where + ": " + name + " has " + std::to_string(values.size()) + " values, expected " +
+                                std::to_string(model.nv()) + " (one per joint) or none");
+  for (int i = 0; i < values.size(); ++i)
+    if (!(std::isfinite(values(i)) && values(i) >= 0.0))
+      throw std::invalid_argument(where + ": " + name + "(" + std::to_string(i) + ") = " + std::to_string(values(i)) +
+                                  " for joint '" + model.joint(i + 1).name + "', expected finite and >= 0");
+}
+
+}  // namespace
+
+void ModelErrors::validate(const Model& model, const std::string& where) const {
+  checkJointVector(model, joint_damping, "joint_damping", where);
+  checkJointVector(model, armature, "armature", where);
+  checkJointVector(model, friction_loss, "friction_loss", where);
+  if (!(std::isfinite(mass_scale) && mass_scale > 0.0 && mass_scale <= 10.0))
+    throw std::invalid_argument(where + ": mass_scale = " + std::to_string(mass_scale) + ", expected in (0, 10]");
+  if (!(std::isfinite(payload_mass) && payload_mass >= 0.0))
+    throw std::invalid_argument(where + ": payload mass = " + std::to_string(payload_mass) + " kg, expected finite and >= 0");
+  if (!payload_center.allFinite()) throw std::invalid_argument(where + ": the payload's center is not finite");
+  if (!payload_frame.empty()) model.frameIndex(payload_frame);  // throws naming the known frames
+}
+
+Model withMassErrors(const Model& model, const ModelErrors& errors) {
+  errors.validate(model, "model errors");
+  Model result = model;
+  for (int k = 1; k <= model.nq(); ++k) {
+    Inertia inertia = model.link(k).inertia;
+    inertia.mass *= errors.mass_scale;
+    inertia.rotational_inertia *= errors.mass_scale;
+    result = result.withLinkInertia(k, inertia);
+  }
+  if (errors.payload_mass > 0.0) {
+    int link = model.nq();
+    Eigen::Vector3d center = errors.payload_center;
+    if (!errors.payload_frame.empty()) {
+      const Frame& frame = model.frame(model.frameIndex(errors.payload_frame));
+      link = frame.link;
+      center = frame.placement.act(errors.payload_center);
+    }
+    if (link < 1)
+      throw std::invalid_argument("model errors: the payload's frame '" + errors.payload_frame +
+                                  "' is on the fixed base, expected a frame on a moving link");
+    const Inertia payload{errors.payload_mass, center, Eigen::Matrix3d::Zero()};
+    result = result.withLinkInertia(link, result.link(link).inertia + payload);
+  }
+  return result;
+}
+
+}  // namespace cfmpc

@@ -1,0 +1,6 @@
+# The MuJoCo plant's tests (included from tests/CMakeLists.txt when cfmpc::mujoco is built).
+cfmpc_add_test(test_mujoco_plant mujoco/test_mujoco_plant.cpp LIBS cfmpc::mujoco mujoco::mujoco LABELS mujoco)
+if(CFMPC_CAN_COUNT_ALLOCATIONS)
+  cfmpc_add_test(test_mujoco_plant_allocation mujoco/test_mujoco_plant_allocation.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp LIBS cfmpc::mujoco LABELS "allocation;mujoco")
+endif()

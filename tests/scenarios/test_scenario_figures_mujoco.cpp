@@ -1,0 +1,75 @@
+// The paper's §IV figures on the MuJoCo plant (mujoco/mujoco_plant.hpp): the same shortened runs as
+// test_scenario_figures.cpp, through MuJoCo's contacts and joint model, against the same bounds, the
+// paper's own figures.
+//
+// The obstacle runs as shipped, with MuJoCo's friction (μ = 1) on the box. The hybrid runs with the
+// wall and the hand frictionless, the contact the controller's spring model (eqs. 6–9) and the paper
+// assume: with μ = 1 the circle drags the end effector along the wall and the hand drags link 3,
+// and the shortened hybrid (twice the paper's speed) leaves the paper's bounds — README.md, "On
+// MuJoCo", has those figures and those of the LWR's model errors, which leave them too.
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "cfmpc/scenario/scenario.hpp"
+#include "cfmpc/scenario/scenario_runner.hpp"
+#include "short_scenarios.hpp"
+
+namespace cfmpc {
+namespace {
+
+using test::kHybrid;
+using test::kObstacle;
+
+std::vector<std::string> onMujoco(std::vector<std::string> overrides) {
+  overrides.push_back("plant.engine=mujoco");
+  return overrides;
+}
+
+TEST(MujocoScenarioFigures, ObstacleWithFeedbackStaysBelowTheBarrier) {
+  const ScenarioSummary s = runScenario(loadScenario(kObstacle, onMujoco(test::shortObstacle())));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  EXPECT_EQ(s.plant, "mujoco");
+  EXPECT_EQ(s.max_contact_force_link, 3);
+  EXPECT_GT(s.max_contact_force_N, 10.0) << "the arm must really lean on the box";
+  EXPECT_LE(s.max_contact_force_N, 15.0);  // paper: 14.74 N against λ_max = 15 N
+  ASSERT_EQ(s.status_counts.size(), 1u);
+  EXPECT_EQ(s.status_counts[0].first, "ok");
+}
+
+TEST(MujocoScenarioFigures, ObstacleWithoutFeedbackPushesHard) {
+  auto overrides = onMujoco(test::shortObstacle());
+  overrides.push_back("controller.use_contact_feedback=false");
+  const ScenarioSummary s = runScenario(loadScenario(kObstacle, overrides));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  EXPECT_EQ(s.max_contact_force_link, 3);
+  EXPECT_GE(s.max_contact_force_N, 40.0);  // paper: 65.87 N
+}
+
+TEST(MujocoScenarioFigures, FrictionlessHybridReachesThePaperFigures) {
+  auto overrides = onMujoco(test::shortHybrid());
+  overrides.push_back("world.obstacles.0.material.friction_coefficient=0");
+  overrides.push_back("world.hands.0.material.friction_coefficient=0");
+  const ScenarioSummary s = runScenario(loadScenario(kHybrid, overrides));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  const PhaseSummary* circle = s.phase("circle");
+  const PhaseSummary* human = s.phase("circle_with_human");
+  const PhaseSummary* still = s.phase("constant_pose");
+  ASSERT_TRUE(circle && human && still);
+  EXPECT_LE(circle->position_rmse_cm, 0.86);  // the paper's figures
+  EXPECT_LE(circle->force_rmse_N, 0.58);
+  EXPECT_LE(human->position_rmse_cm, 1.14);
+  EXPECT_LE(human->force_rmse_N, 0.89);
+  EXPECT_GT(human->max_human_force_N, 5.0) << "the hand must really press link 3";
+  EXPECT_LE(human->max_human_force_N, 15.0);
+  EXPECT_LE(s.max_contact_force_N, 15.0);  // links 1..6
+  EXPECT_LE(still->position_rmse_cm, 0.20);
+  EXPECT_LE(still->force_rmse_N, 0.10);
+}
+
+}  // namespace
+}  // namespace cfmpc
