@@ -67,7 +67,7 @@ if(CFMPC_HAVE_MUJOCO)
     add_subdirectory(mujoco)
   endif()
 else()
-  message(STATUS "cfmpc: MuJoCo not found, so the MuJoCo plant's tests (label mujoco) are not built")
+  message(STATUS "cfmpc: no MuJoCo plant (CFMPC_WITH_MUJOCO is OFF, or MuJoCo was not found), so its tests (label mujoco) are not built")
 endif()
 
 # scripts/test-sanitized.sh names the test binaries it runs under ASan+UBSan in

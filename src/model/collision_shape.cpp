@@ -6,6 +6,37 @@
 #include <cmath>
 
 namespace cfmpc {
+namespace {
+
+// The sign, with components within rounding of zero (a face exactly facing u, up to 1e-12) as 0.
+double signOf(double x, double scale) { return x > 1e-12 * scale ? 1.0 : (x < -1e-12 * scale ? -1.0 : 0.0); }
+
+// SupportTie::FaceCentre.
+Eigen::Vector3d centredSupport(const CollisionShape& shape, const Eigen::Vector3d& u) {
+  const Eigen::Matrix3d& R = shape.placement.rotation;
+  const Eigen::Vector3d& c = shape.placement.translation;
+  switch (shape.type) {
+    case ShapeType::Sphere:
+      return c + shape.radius * u.normalized();
+    case ShapeType::Cylinder: {
+      const Eigen::Vector3d axis = R.col(2);
+      const Eigen::Vector3d radial = u - u.dot(axis) * axis;
+      const double radial_norm = radial.norm();
+      Eigen::Vector3d s = c + (0.5 * shape.length * signOf(u.dot(axis), u.norm())) * axis;
+      if (radial_norm > 1e-12 * u.norm()) s += (shape.radius / radial_norm) * radial;
+      return s;
+    }
+    case ShapeType::Box: {
+      const Eigen::Vector3d local = R.transpose() * u;
+      Eigen::Vector3d s = c;
+      for (int i = 0; i < 3; ++i) s += (0.5 * shape.size(i) * signOf(local(i), u.norm())) * R.col(i);
+      return s;
+    }
+  }
+  return c;
+}
+
+}  // namespace
 
 double CollisionShape::signedDistance(const Eigen::Vector3d& point_in_parent) const {
   const Eigen::Vector3d p = placement.rotation.transpose() * (point_in_parent - placement.translation);
@@ -24,7 +55,8 @@ double CollisionShape::signedDistance(const Eigen::Vector3d& point_in_parent) co
   return 0.0;
 }
 
-Eigen::Vector3d CollisionShape::support(const Eigen::Vector3d& direction) const {
+Eigen::Vector3d CollisionShape::support(const Eigen::Vector3d& direction, SupportTie tie) const {
+  if (tie == SupportTie::FaceCentre) return centredSupport(*this, direction);
   const Eigen::Matrix3d& rotation = placement.rotation;
   const Eigen::Vector3d& center = placement.translation;
   if (type == ShapeType::Sphere) return center + radius * direction.normalized();

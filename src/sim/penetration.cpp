@@ -9,36 +9,6 @@
 
 namespace cfmpc {
 namespace detail {
-namespace {
-
-// The sign, with components within rounding of zero (a face exactly facing u, up to 1e-12) as 0.
-double signOf(double x, double scale) { return x > 1e-12 * scale ? 1.0 : (x < -1e-12 * scale ? -1.0 : 0.0); }
-
-}  // namespace
-
-Eigen::Vector3d centredSupport(const CollisionShape& shape, const Transform& shape_in_world, const Eigen::Vector3d& u) {
-  const Eigen::Matrix3d& R = shape_in_world.rotation;
-  const Eigen::Vector3d& c = shape_in_world.translation;
-  switch (shape.type) {
-    case ShapeType::Sphere:
-      return c + shape.radius * u.normalized();
-    case ShapeType::Cylinder: {
-      const Eigen::Vector3d axis = R.col(2);
-      const Eigen::Vector3d radial = u - u.dot(axis) * axis;
-      const double radial_norm = radial.norm();
-      Eigen::Vector3d s = c + (0.5 * shape.length * signOf(u.dot(axis), u.norm())) * axis;
-      if (radial_norm > 1e-12 * u.norm()) s += (shape.radius / radial_norm) * radial;
-      return s;
-    }
-    case ShapeType::Box: {
-      const Eigen::Vector3d local = R.transpose() * u;
-      Eigen::Vector3d s = c;
-      for (int i = 0; i < 3; ++i) s += (0.5 * shape.size(i) * signOf(local(i), u.norm())) * R.col(i);
-      return s;
-    }
-  }
-  return c;
-}
 
 void nearestSurfacePoint(const CollisionShape& shape, const Transform& shape_in_world, const Eigen::Vector3d& p,
                          Eigen::Vector3d& surface_point, Eigen::Vector3d& outward_normal, double& signed_distance) {
@@ -101,7 +71,7 @@ void nearestSurfacePoint(const CollisionShape& shape, const Transform& shape_in_
 
 bool planePenetration(const HalfSpace& plane, const CollisionShape& shape, const Transform& shape_in_world,
                       Penetration& out) {
-  const Eigen::Vector3d deepest = detail::centredSupport(shape, shape_in_world, -plane.normal);
+  const Eigen::Vector3d deepest = shape.withPlacement(shape_in_world).support(-plane.normal, SupportTie::FaceCentre);
   const double depth = plane.normal.dot(plane.point - deepest);
   if (depth <= 0.0) return false;
   out.depth = depth;

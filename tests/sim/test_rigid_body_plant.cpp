@@ -246,7 +246,8 @@ TEST(SimStepStability, DefaultStepIsInsideTheBoundForTheLwrsSmallestEffectiveMas
       for (const CollisionShape& shape : model.link(k).collision_shapes) {
         const Eigen::Vector3d u = Eigen::Vector3d::Random().normalized();
         const Transform placement = data.link_placement[static_cast<size_t>(k)] * shape.placement;
-        const Eigen::Vector3d point = data.link_placement[static_cast<size_t>(k)].inverse().act(detail::centredSupport(shape, placement, u));
+        const Eigen::Vector3d point = data.link_placement[static_cast<size_t>(k)].inverse().act(
+            shape.withPlacement(placement).support(u, SupportTie::FaceCentre));
         pointJacobian(data, k, point, J);
         const Eigen::Matrix3d G = J * Minv * J.transpose();
         smallest = std::min(smallest, 1.0 / Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(G).eigenvalues()(2));
@@ -276,7 +277,7 @@ struct WallPress {
     Data data(model);
     forwardKinematics(model, data, q0);
     const CollisionShape& flange = model.link(7).collision_shapes.front();
-    const Eigen::Vector3d deepest = detail::centredSupport(flange, data.link_placement[7] * flange.placement, -normal);
+    const Eigen::Vector3d deepest = flange.withPlacement(data.link_placement[7] * flange.placement).support(-normal, SupportTie::FaceCentre);
     const Eigen::Vector3d wall_point = deepest + (target_force / material.stiffness) * normal;
     Eigen::MatrixXd J(3, 7);
     pointJacobian(data, 7, data.link_placement[7].inverse().act(deepest), J);
@@ -340,7 +341,7 @@ TEST(SimStiffContact, LwrBlowsUpAtTwiceTheBound) {
   Data data(press.model);
   forwardKinematics(press.model, data, press.q0);
   const CollisionShape& flange = press.model.link(7).collision_shapes.front();
-  const Eigen::Vector3d deepest = detail::centredSupport(flange, data.link_placement[7] * flange.placement, -press.normal);
+  const Eigen::Vector3d deepest = flange.withPlacement(data.link_placement[7] * flange.placement).support(-press.normal, SupportTie::FaceCentre);
   Eigen::MatrixXd J(3, 7);
   pointJacobian(data, 7, data.link_placement[7].inverse().act(deepest), J);
   const Eigen::MatrixXd M = crba(press.model, data, press.q0);

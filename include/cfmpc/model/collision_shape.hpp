@@ -11,6 +11,15 @@ namespace cfmpc {
 
 enum class ShapeType { Sphere, Cylinder, Box };
 
+// How CollisionShape::support resolves a tie: u normal to a box face, or to a cylinder's side or cap
+// (components of u within 1e-12 |u| of zero count as zero for FaceCentre).
+enum class SupportTie {
+  Vertex,      // a vertex or a rim point: GJK/EPA need extreme points, or their polytopes get
+               // coplanar slivers
+  FaceCentre,  // the centre of the extreme face or side line: a flat face on a plane presses, as a
+               // uniform pressure would, at its centre
+};
+
 struct CollisionShape {
   ShapeType type = ShapeType::Sphere;
   Transform placement;  // shape frame in its parent's (a link's, or the world's); a cylinder's axis is the shape's z
@@ -52,10 +61,10 @@ struct CollisionShape {
   double signedDistance(const Eigen::Vector3d& point_in_parent) const;
 
   // The support function, argmax over the shape of u·x for a direction u (parent frame; need not be
-  // unit), in the parent frame. Ties (u normal to a face or a cylinder's side) resolve to a vertex or
-  // a rim point, never to the inside of a face: GJK/EPA need extreme points, or their polytopes get
-  // coplanar slivers.
-  Eigen::Vector3d support(const Eigen::Vector3d& direction) const;
+  // unit), in the parent frame, with ties resolved by `tie`. (The two rules are not one arithmetic:
+  // each reproduces the contacts the simulator was checked with, the plane contact FaceCentre's, the
+  // box contact through EPA Vertex's.)
+  Eigen::Vector3d support(const Eigen::Vector3d& direction, SupportTie tie = SupportTie::Vertex) const;
 
   // Radius of a sphere about placement.translation that holds the shape [m].
   double boundingRadius() const;

@@ -14,7 +14,7 @@
 // All depths are continuous in the shape's pose; so are the normals, except where the direction
 // of least penetration itself jumps (a shape centred on a box's medial plane, say), as in any exact
 // method. When a face lies flat on a face the deepest point is not unique: against a plane it is
-// then the face's centre (detail::centredSupport), in EPA a point of the overlap.
+// then the face's centre (CollisionShape::support, SupportTie::FaceCentre), in EPA a point of the overlap.
 
 #include <Eigen/Core>
 
@@ -51,14 +51,6 @@ bool obstaclePenetration(const Obstacle& obstacle, const CollisionShape& shape, 
                          Penetration& out);
 
 namespace detail {
-
-// The shape's extreme point in the world direction u, ties resolved to the centre of the extreme face
-// or side line (components of u within 1e-12 |u| of zero count as zero): a flat face on a plane
-// presses, as a uniform pressure would, at its centre. GJK/EPA need the opposite rule, extreme
-// points (CollisionShape::support). One function for both is not possible without changing the
-// simulator's results: the plane contact (a wall against link 7's flange) depends on this one's
-// arithmetic, the box contact through EPA (a box against link 3) on the other's.
-Eigen::Vector3d centredSupport(const CollisionShape& shape, const Transform& shape_in_world, const Eigen::Vector3d& u);
 
 // The point of the shape's surface nearest to `p`, the shape's outward unit normal there and p's
 // signed distance (negative inside). From inside, that is the point through which p leaves soonest.
