@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -247,15 +248,13 @@ struct MujocoPlant::State {
   PlantStep result;
   PlantReport report;
   std::vector<TrueContact> contacts;  // n slots, the first `active` in use
-  std::vector<int> contact_of_link;   // n+1, slot or −1
-  std::vector<double> deepest;        // n+1, depth of the link's deepest contact
-  std::vector<double> weight;         // n+1, Σ normal force (weights of the mean point)
+  std::vector<int> contact_of_link;   // n+1, the link's slot or −1, while the contacts are read
+  std::vector<double> weight;         // n slots, Σ normal force (the weights of the mean point)
   std::vector<char> source_seen;      // (n+1) × sources, pressing sources per link
   int sources = 0;
   Eigen::VectorXd saved_qpos, saved_qvel;  // the period's start, restored if a step fails
   Eigen::VectorXd joint_q;                 // nq, scratch: MuJoCo's qpos in cfmpc's joint order
   double saved_time = 0.0;
-  double time = 0.0;
 
   void placeHands(double t);
   void applyModelErrors();
@@ -263,6 +262,11 @@ struct MujocoPlant::State {
   void readContacts();
   void publish();
   bool stateIsFinite() const;
+  // MuJoCo's qpos in cfmpc's joint order.
+  void readJointPositions(Eigen::VectorXd& q) const {
+    for (int i = 0; i < model.nq(); ++i) q(i) = d->qpos[qpos_address[static_cast<size_t>(i)]];
+  }
+  Eigen::Vector3d bodyOrigin(int body) const { return {d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]}; }
   // MuJoCo's count of the warnings after which its step is wrong: a bad state or acceleration (it
   // then resets its data), or a full contact or constraint list (contacts dropped).
   int badWarnings() const {
@@ -275,8 +279,7 @@ void MujocoPlant::State::placeHands(double t) {
   for (size_t h = 0; h < hands.size(); ++h) {
     HumanHand& hand = hands[h];
     if (hand.needsAnchor(t)) {
-      const Eigen::Map<const Eigen::VectorXd> qpos(d->qpos, m->nq);
-      for (int i = 0; i < model.nq(); ++i) joint_q(i) = qpos(qpos_address[static_cast<size_t>(i)]);
+      readJointPositions(joint_q);
       forwardKinematics(model, kinematics, joint_q);
       hand.anchor(kinematics.link_placement[static_cast<size_t>(hand.link())]);
     }
@@ -298,27 +301,17 @@ void MujocoPlant::State::applyModelErrors() {
     m->dof_armature[dof] = e.armature.size() ? e.armature(i) : 0.0;
     m->dof_frictionloss[dof] = e.friction_loss.size() ? e.friction_loss(i) : 0.0;
   }
-  if (e.hasMassErrors()) {
-    // The same arithmetic as withMassErrors, on MuJoCo's bodies: the scale on every body welded to a
-    // moving link, the payload into the body of its link.
+  // As withMassErrors does to cfmpc's links, on MuJoCo's bodies: the scale on every body welded to a
+  // moving link, the payload into the body of its link.
+  if (e.mass_scale != 1.0)
     for (int b = 1; b < m->nbody; ++b)
-      if (link_of_body[static_cast<size_t>(b)] >= 1) {
-        Inertia inertia = bodyInertia(m.get(), b);
-        inertia.mass *= e.mass_scale;
-        inertia.rotational_inertia *= e.mass_scale;
-        if (inertia.mass > 0.0) setBodyInertia(m.get(), b, inertia);
-      }
-    if (e.payload_mass > 0.0) {
-      int link = model.nq();
-      Eigen::Vector3d center = e.payload_center;
-      if (!e.payload_frame.empty()) {
-        const Frame& frame = model.frame(model.frameIndex(e.payload_frame));
-        link = frame.link;
-        center = frame.placement.act(e.payload_center);
-      }
-      const int body = body_of_link[static_cast<size_t>(link)];
-      setBodyInertia(m.get(), body, bodyInertia(m.get(), body) + Inertia{e.payload_mass, center, Eigen::Matrix3d::Zero()});
-    }
+      if (link_of_body[static_cast<size_t>(b)] >= 1 && m->body_mass[b] > 0.0)
+        setBodyInertia(m.get(), b, e.scaled(bodyInertia(m.get(), b)));
+  if (e.payload_mass > 0.0) {
+    int link = 0;
+    const Inertia payload = e.payload(model, link);
+    const int body = body_of_link[static_cast<size_t>(link)];
+    setBodyInertia(m.get(), body, bodyInertia(m.get(), body) + payload);
   }
   for (int b = 0; b < m->nbody; ++b) m->body_subtreemass[b] = m->body_mass[b];
   for (int b = m->nbody - 1; b > 0; --b) m->body_subtreemass[m->body_parentid[b]] += m->body_subtreemass[b];
@@ -375,21 +368,19 @@ void MujocoPlant::State::readContacts() {
       t = TrueContact{};
       t.link = link;
       t.point.setZero();
-      t.force.setZero();
-      weight[static_cast<size_t>(link)] = 0.0;
-      deepest[static_cast<size_t>(link)] = -1.0;
+      t.depth = -std::numeric_limits<double>::infinity();
+      weight[static_cast<size_t>(slot)] = 0.0;
     }
     TrueContact& t = contacts[static_cast<size_t>(slot)];
     t.force += force;
     t.point += local[0] * point;
-    weight[static_cast<size_t>(link)] += local[0];
+    weight[static_cast<size_t>(slot)] += local[0];
     const size_t seen = static_cast<size_t>(link * sources + (source >= 0 ? source : environment.size() - 1 - source));
     if (!source_seen[seen]) {
       source_seen[seen] = 1;
       ++t.pressing_sources;
     }
-    if (depth > deepest[static_cast<size_t>(link)]) {
-      deepest[static_cast<size_t>(link)] = depth;
+    if (depth > t.depth) {
       t.depth = depth;
       t.normal = outward;
       t.source = source;
@@ -398,24 +389,21 @@ void MujocoPlant::State::readContacts() {
       mjtNum velocity[6];
       mj_objectVelocity(m.get(), d.get(), mjOBJ_BODY, body, velocity, 0);
       const Eigen::Vector3d angular(velocity[0], velocity[1], velocity[2]), linear(velocity[3], velocity[4], velocity[5]);
-      const Eigen::Vector3d origin(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
-      Eigen::Vector3d relative = linear + angular.cross(point - origin);
+      Eigen::Vector3d relative = linear + angular.cross(point - bodyOrigin(body));
       if (source < 0) relative -= hands[static_cast<size_t>(-1 - source)].velocity(d->time);
       t.depth_rate = -relative.dot(outward);
     }
   }
   for (int s = 0; s < active; ++s) {
     TrueContact& t = contacts[static_cast<size_t>(s)];
-    t.point /= weight[static_cast<size_t>(t.link)];
+    t.point /= weight[static_cast<size_t>(s)];
     const int body = body_of_link[static_cast<size_t>(t.link)];
     const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(d->xmat + 9 * body);
-    const Eigen::Vector3d origin(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
-    t.point_in_link = rotation.transpose() * (t.point - origin);
+    t.point_in_link = rotation.transpose() * (t.point - bodyOrigin(body));
   }
   // One contact per link, in link order, as the built-in plant lists them.
   std::sort(contacts.begin(), contacts.begin() + active,
             [](const TrueContact& a, const TrueContact& b) { return a.link < b.link; });
-  for (int s = 0; s < active; ++s) contact_of_link[static_cast<size_t>(contacts[static_cast<size_t>(s)].link)] = s;
   result.contacts = Span<TrueContact>(contacts.data(), static_cast<size_t>(active));
 }
 
@@ -428,8 +416,8 @@ bool MujocoPlant::State::stateIsFinite() const {
 }
 
 void MujocoPlant::State::publish() {
-  result.time = time;
-  for (int i = 0; i < model.nq(); ++i) result.q(i) = d->qpos[qpos_address[static_cast<size_t>(i)]];
+  result.time = d->time;
+  readJointPositions(result.q);
   for (int i = 0; i < model.nv(); ++i) result.v(i) = d->qvel[dof_address[static_cast<size_t>(i)]];
   result.feedback = channel.feedback();
   result.report = &report;
@@ -446,8 +434,10 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
                                 ", expected finite and > 0 s");
   if (c.sub_steps < 1)
     throw std::invalid_argument("MujocoPlantSettings: sub_steps = " + std::to_string(c.sub_steps) + ", expected >= 1");
-  if (!(c.impedance >= 0.01 && c.impedance <= 0.99))
-    throw std::invalid_argument("MujocoPlantSettings: impedance = " + std::to_string(c.impedance) + ", expected in [0.01, 0.99]");
+  if (!(c.impedance >= MujocoPlantSettings::kMinimumImpedance && c.impedance <= MujocoPlantSettings::kMaximumImpedance))
+    throw std::invalid_argument("MujocoPlantSettings: impedance = " + number(c.impedance) + ", expected in [" +
+                                number(MujocoPlantSettings::kMinimumImpedance) + ", " +
+                                number(MujocoPlantSettings::kMaximumImpedance) + "]");
   if (n > 30) throw std::invalid_argument("MujocoPlant: " + std::to_string(n) + " links, at most 30 (one contact bit each)");
   c.model_errors.validate(model, "MujocoPlantSettings.model_errors");
   for (const Obstacle& o : s.environment.obstacles()) o.material.validate("obstacle '" + o.name + "'");
@@ -532,8 +522,7 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
   s.sources = s.environment.size() + static_cast<int>(s.hands.size());
   s.contacts.assign(static_cast<size_t>(n), TrueContact{});
   s.contact_of_link.assign(static_cast<size_t>(n + 1), -1);
-  s.deepest.assign(static_cast<size_t>(n + 1), 0.0);
-  s.weight.assign(static_cast<size_t>(n + 1), 0.0);
+  s.weight.assign(static_cast<size_t>(n), 0.0);
   s.source_seen.assign(static_cast<size_t>((n + 1) * std::max(1, s.sources)), 0);
   s.saved_qpos = Eigen::VectorXd::Zero(m->nq);
   s.saved_qvel = Eigen::VectorXd::Zero(m->nv);
@@ -562,7 +551,6 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
     s.d->qvel[s.dof_address[static_cast<size_t>(i)]] = v(i);
   }
   s.d->time = time;
-  s.time = time;
   for (HumanHand& hand : s.hands) hand.clearAnchor();
   s.placeHands(time);
   mj_forward(s.m.get(), s.d.get());
@@ -613,19 +601,17 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
     for (int i = 0; i < m->nv; ++i) d->qvel[i] = s.saved_qvel(i);
     d->time = s.saved_time;
     s.placeHands(d->time);
-    mj_forward(m, d);
     s.report.status = s.result.status = PlantStatus::DynamicsFailed;
   } else {
     s.report.status = s.result.status = PlantStatus::Ok;
-    // The period's end, as the count of periods says, not as the sum of sub-steps rounds it.
-    s.time += s.settings.control_period;
-    d->time = s.time;
+    d->time = s.saved_time + s.settings.control_period;  // not the sum of the sub-steps, which rounds
   }
   s.report.any_beyond_limit = s.report.beyond_limit.any();
-  // mj_step leaves the contacts of the step's start: the forces of the state reached need a forward pass.
+  // mj_step leaves the contacts of the step's start: the forces of the state reached (or restored)
+  // need a forward pass.
   mj_forward(m, d);
   s.readContacts();
-  s.channel.update(s.time, s.result.contacts);
+  s.channel.update(d->time, s.result.contacts);
   s.publish();
   return s.result;
 }

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -28,6 +29,13 @@ constexpr double kMaxDuration = 3600.0;  // [s]
 constexpr int kMaxHorizon = 1000;
 constexpr int kMaxSolverIterations = 1000;
 constexpr int kMaxSubSteps = 1000;
+
+// A bound as a message shows it: 0.01, not 0.010000.
+std::string shortNumber(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
 
 std::string describe(const YAML::Node& node) {
   // An absent key of a const map is an invalid node, whose Type() would throw YAML::InvalidNode.
@@ -573,8 +581,9 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
   if (p.has("armature")) e.armature = p["armature"].jointValues(n, " kg m^2");
   if (p.has("friction_loss")) e.friction_loss = p["friction_loss"].jointValues(n, " N m");
   if (p.has("mass_scale")) {
-    e.mass_scale = p["mass_scale"].positive("");
-    if (e.mass_scale > 10.0) p["mass_scale"].fail("a number in (0, 10]");
+    const std::string expected = "a number in (0, " + shortNumber(ModelErrors::kMaximumMassScale) + "]";
+    e.mass_scale = p["mass_scale"].number(expected);
+    if (!(e.mass_scale > 0.0 && e.mass_scale <= ModelErrors::kMaximumMassScale)) p["mass_scale"].fail(expected);
   }
   if (p.has("payload")) {
     const Field payload = p["payload"];
@@ -588,15 +597,19 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
     const Field m = p["mujoco"];
     m.expectMap({"impedance"});
     if (m.has("impedance")) {
-      s.mujoco_impedance = m["impedance"].number("a number in [0.01, 0.99]");
-      if (!(s.mujoco_impedance >= 0.01 && s.mujoco_impedance <= 0.99)) m["impedance"].fail("a number in [0.01, 0.99]");
+      const double lowest = MujocoPlantSettings::kMinimumImpedance, highest = MujocoPlantSettings::kMaximumImpedance;
+      const std::string expected = "a number in [" + shortNumber(lowest) + ", " + shortNumber(highest) + "]";
+      s.mujoco_impedance = m["impedance"].number(expected);
+      if (!(s.mujoco_impedance >= lowest && s.mujoco_impedance <= highest)) m["impedance"].fail(expected);
     }
   }
   // The built-in plant's joint model has viscous damping only (sim/rigid_body_plant.hpp).
   if (s.plant_engine == PlantEngine::Builtin) {
-    for (const char* key : {"armature", "friction_loss"})
-      if (p.has(key) && (p[key].jointValues(n, "").array() > 0.0).any())
-        p[key].fail("0 on the built-in plant, which does not model it (plant.engine: mujoco does)");
+    const auto unmodelled = [&](const char* key, const Eigen::VectorXd& values) {
+      if ((values.array() > 0.0).any()) p[key].fail("0 on the built-in plant, which does not model it (plant.engine: mujoco does)");
+    };
+    unmodelled("armature", e.armature);
+    unmodelled("friction_loss", e.friction_loss);
   }
 }
 

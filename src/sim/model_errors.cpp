@@ -25,35 +25,35 @@ void ModelErrors::validate(const Model& model, const std::string& where) const {
   checkJointVector(model, joint_damping, "joint_damping", where);
   checkJointVector(model, armature, "armature", where);
   checkJointVector(model, friction_loss, "friction_loss", where);
-  if (!(std::isfinite(mass_scale) && mass_scale > 0.0 && mass_scale <= 10.0))
-    throw std::invalid_argument(where + ": mass_scale = " + std::to_string(mass_scale) + ", expected in (0, 10]");
+  if (!(std::isfinite(mass_scale) && mass_scale > 0.0 && mass_scale <= kMaximumMassScale))
+    throw std::invalid_argument(where + ": mass_scale = " + std::to_string(mass_scale) + ", expected in (0, " +
+                                std::to_string(static_cast<int>(kMaximumMassScale)) + "]");
   if (!(std::isfinite(payload_mass) && payload_mass >= 0.0))
     throw std::invalid_argument(where + ": payload mass = " + std::to_string(payload_mass) + " kg, expected finite and >= 0");
   if (!payload_center.allFinite()) throw std::invalid_argument(where + ": the payload's center is not finite");
-  if (!payload_frame.empty()) model.frameIndex(payload_frame);  // throws naming the known frames
+  if (!payload_frame.empty() && model.frame(model.frameIndex(payload_frame)).link < 1)  // frameIndex names the known frames
+    throw std::invalid_argument(where + ": the payload's frame '" + payload_frame +
+                                "' is on the fixed base, expected a frame on a moving link");
+}
+
+Inertia ModelErrors::payload(const Model& model, int& link) const {
+  link = model.nq();
+  Eigen::Vector3d center = payload_center;
+  if (!payload_frame.empty()) {
+    const Frame& frame = model.frame(model.frameIndex(payload_frame));
+    link = frame.link;
+    center = frame.placement.act(payload_center);
+  }
+  return Inertia{payload_mass, center, Eigen::Matrix3d::Zero()};
 }
 
 Model withMassErrors(const Model& model, const ModelErrors& errors) {
   errors.validate(model, "model errors");
   Model result = model;
-  for (int k = 1; k <= model.nq(); ++k) {
-    Inertia inertia = model.link(k).inertia;
-    inertia.mass *= errors.mass_scale;
-    inertia.rotational_inertia *= errors.mass_scale;
-    result = result.withLinkInertia(k, inertia);
-  }
+  for (int k = 1; k <= model.nq(); ++k) result = result.withLinkInertia(k, errors.scaled(model.link(k).inertia));
   if (errors.payload_mass > 0.0) {
-    int link = model.nq();
-    Eigen::Vector3d center = errors.payload_center;
-    if (!errors.payload_frame.empty()) {
-      const Frame& frame = model.frame(model.frameIndex(errors.payload_frame));
-      link = frame.link;
-      center = frame.placement.act(errors.payload_center);
-    }
-    if (link < 1)
-      throw std::invalid_argument("model errors: the payload's frame '" + errors.payload_frame +
-                                  "' is on the fixed base, expected a frame on a moving link");
-    const Inertia payload{errors.payload_mass, center, Eigen::Matrix3d::Zero()};
+    int link = 0;
+    const Inertia payload = errors.payload(model, link);
     result = result.withLinkInertia(link, result.link(link).inertia + payload);
   }
   return result;

@@ -16,11 +16,13 @@ namespace {
 RigidBodyPlantSettings plantSettingsFor(const Model& model, const SimulatorSettings& settings) {
   const ModelErrors& e = settings.model_errors;
   e.validate(model, "SimulatorSettings.model_errors");
-  for (const auto& [values, name] : {std::pair<const Eigen::VectorXd&, const char*>{e.armature, "armature"},
-                                     std::pair<const Eigen::VectorXd&, const char*>{e.friction_loss, "friction_loss"}})
+  const auto unmodelled = [](const Eigen::VectorXd& values, const char* name) {
     if ((values.array() > 0.0).any())
       throw std::invalid_argument(std::string("SimulatorSettings.model_errors: ") + name +
                                   " is not modelled by the built-in plant (the MuJoCo plant models it); expected none or 0");
+  };
+  unmodelled(e.armature, "armature");
+  unmodelled(e.friction_loss, "friction_loss");
   RigidBodyPlantSettings s = settings.plant;
   if (e.joint_damping.size() != 0) s.joint_damping = e.joint_damping;
   return s;

@@ -233,6 +233,18 @@ cfmpc::RenderSettings smallView() {
   return settings;
 }
 
+// A renderer, or null with the reason in `why` where no OpenGL context can be made (no EGL, no driver):
+// the test then skips, saying why.
+std::unique_ptr<cfmpc::MujocoRenderer> rendererOrNull(const mjModel* model, const cfmpc::RenderSettings& view,
+                                                      std::string& why) {
+  try {
+    return std::make_unique<cfmpc::MujocoRenderer>(model, view);
+  } catch (const cfmpc::RenderContextError& error) {
+    why = error.what();
+    return nullptr;
+  }
+}
+
 TEST(MujocoRenderer, DrawsTheBoxAndRepeatsItself) {
   const ModelPtr model = loadFromString(boxScene(640, 480));
   ASSERT_TRUE(model);
@@ -240,12 +252,9 @@ TEST(MujocoRenderer, DrawsTheBoxAndRepeatsItself) {
   mj_forward(model.get(), data.get());
   EXPECT_GT(data->ncon, 0) << "the box should touch the floor, so contacts are drawn too";
 
-  std::unique_ptr<cfmpc::MujocoRenderer> renderer;
-  try {
-    renderer = std::make_unique<cfmpc::MujocoRenderer>(model.get(), smallView());
-  } catch (const cfmpc::RenderContextError& error) {
-    GTEST_SKIP() << error.what();
-  }
+  std::string why;
+  const std::unique_ptr<cfmpc::MujocoRenderer> renderer = rendererOrNull(model.get(), smallView(), why);
+  if (!renderer) GTEST_SKIP() << why;
   EXPECT_TRUE(renderer->pixels().empty());
   renderer->render(data.get());
   const std::vector<unsigned char> first = renderer->pixels();
@@ -279,13 +288,10 @@ TEST(MujocoRenderer, TwoRenderersKeepTheirOwnContexts) {
   mj_forward(model.get(), data.get());
   cfmpc::RenderSettings wide = smallView();
   wide.distance = 3.0;
-  std::unique_ptr<cfmpc::MujocoRenderer> close, far;
-  try {
-    close = std::make_unique<cfmpc::MujocoRenderer>(model.get(), smallView());
-    far = std::make_unique<cfmpc::MujocoRenderer>(model.get(), wide);
-  } catch (const cfmpc::RenderContextError& error) {
-    GTEST_SKIP() << error.what();
-  }
+  std::string why;
+  std::unique_ptr<cfmpc::MujocoRenderer> close = rendererOrNull(model.get(), smallView(), why);
+  std::unique_ptr<cfmpc::MujocoRenderer> far = close ? rendererOrNull(model.get(), wide, why) : nullptr;
+  if (!close || !far) GTEST_SKIP() << why;
   close->render(data.get());
   const std::vector<unsigned char> close_image = close->pixels();
   far->render(data.get());
@@ -316,12 +322,9 @@ TEST(MujocoRenderer, RefusesDataOfAnotherModel) {
   const ModelPtr other = loadFromString("<mujoco><worldbody><geom type='plane' size='1 1 0.1'/></worldbody></mujoco>");
   ASSERT_TRUE(model && other);
   const DataPtr other_data(mj_makeData(other.get()));
-  std::unique_ptr<cfmpc::MujocoRenderer> renderer;
-  try {
-    renderer = std::make_unique<cfmpc::MujocoRenderer>(model.get(), smallView());
-  } catch (const cfmpc::RenderContextError& error) {
-    GTEST_SKIP() << error.what();
-  }
+  std::string why;
+  const std::unique_ptr<cfmpc::MujocoRenderer> renderer = rendererOrNull(model.get(), smallView(), why);
+  if (!renderer) GTEST_SKIP() << why;
   EXPECT_THROW(renderer->render(other_data.get()), std::invalid_argument);
   EXPECT_THROW(renderer->writePng(scratchDirectory("never") + ".png"), std::runtime_error) << "nothing rendered yet";
 }
@@ -330,12 +333,9 @@ TEST(FrameRecorder, WritesFramesAtTheFrameRate) {
   const ModelPtr model = loadFromString(boxScene(640, 480));
   ASSERT_TRUE(model);
   const DataPtr data(mj_makeData(model.get()));
-  std::unique_ptr<cfmpc::MujocoRenderer> renderer;
-  try {
-    renderer = std::make_unique<cfmpc::MujocoRenderer>(model.get(), smallView());
-  } catch (const cfmpc::RenderContextError& error) {
-    GTEST_SKIP() << error.what();
-  }
+  std::string why;
+  const std::unique_ptr<cfmpc::MujocoRenderer> renderer = rendererOrNull(model.get(), smallView(), why);
+  if (!renderer) GTEST_SKIP() << why;
   const std::string directory = scratchDirectory("frames");
   std::ostringstream log;
   cfmpc::FrameRecorder recorder(*renderer, directory, 25.0, &log);

@@ -14,7 +14,7 @@
 
 #include "cfmpc/scenario/scenario.hpp"
 #include "cfmpc/scenario/scenario_runner.hpp"
-#include "short_scenarios.hpp"
+#include "paper_scenarios.hpp"
 
 namespace cfmpc {
 namespace {
@@ -30,13 +30,8 @@ std::vector<std::string> onMujoco(std::vector<std::string> overrides) {
 TEST(MujocoScenarioFigures, ObstacleWithFeedbackStaysBelowTheBarrier) {
   const ScenarioSummary s = runScenario(loadScenario(kObstacle, onMujoco(test::shortObstacle())));
   std::cout << toText(s);
-  ASSERT_FALSE(s.plant_failed);
   EXPECT_EQ(s.plant, "mujoco");
-  EXPECT_EQ(s.max_contact_force_link, 3);
-  EXPECT_GT(s.max_contact_force_N, 10.0) << "the arm must really lean on the box";
-  EXPECT_LE(s.max_contact_force_N, 15.0);  // paper: 14.74 N against λ_max = 15 N
-  ASSERT_EQ(s.status_counts.size(), 1u);
-  EXPECT_EQ(s.status_counts[0].first, "ok");
+  test::expectObstacleBelowTheBarrier(s);
 }
 
 TEST(MujocoScenarioFigures, ObstacleWithoutFeedbackPushesHard) {
@@ -55,20 +50,7 @@ TEST(MujocoScenarioFigures, FrictionlessHybridReachesThePaperFigures) {
   overrides.push_back("world.hands.0.material.friction_coefficient=0");
   const ScenarioSummary s = runScenario(loadScenario(kHybrid, overrides));
   std::cout << toText(s);
-  ASSERT_FALSE(s.plant_failed);
-  const PhaseSummary* circle = s.phase("circle");
-  const PhaseSummary* human = s.phase("circle_with_human");
-  const PhaseSummary* still = s.phase("constant_pose");
-  ASSERT_TRUE(circle && human && still);
-  EXPECT_LE(circle->position_rmse_cm, 0.86);  // the paper's figures
-  EXPECT_LE(circle->force_rmse_N, 0.58);
-  EXPECT_LE(human->position_rmse_cm, 1.14);
-  EXPECT_LE(human->force_rmse_N, 0.89);
-  EXPECT_GT(human->max_human_force_N, 5.0) << "the hand must really press link 3";
-  EXPECT_LE(human->max_human_force_N, 15.0);
-  EXPECT_LE(s.max_contact_force_N, 15.0);  // links 1..6
-  EXPECT_LE(still->position_rmse_cm, 0.20);
-  EXPECT_LE(still->force_rmse_N, 0.10);
+  test::expectHybridWithinThePaper(s);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 namespace cfmpc {
 
 struct MujocoPlantSettings {
+  static constexpr double kMinimumImpedance = 0.01, kMaximumImpedance = 0.99;  // the range of `impedance`
+
   double control_period = 1e-3;  // [s], the command is held over it
   int sub_steps = 10;            // MuJoCo's timestep is control_period / sub_steps
   // d of MuJoCo's constraint impedance for every contact of a material with a stiffness (see
@@ -19,7 +21,7 @@ struct MujocoPlantSettings {
   // a₁ = (1 − d) a₀ + d a_ref: the contact's apparent inertia is m / (1 − d). At 0.05 (×1.05) the
   // contact is the material's spring-damper on the link's own inertia; MuJoCo's default 0.9–0.95
   // would make it 10–20 times heavier, a slower, less damped contact (docs/notes/mujoco-plant.md).
-  double impedance = 0.05;
+  double impedance = 0.05;  // in [kMinimumImpedance, kMaximumImpedance]
   ModelErrors model_errors;
   ContactFeedbackChannelSettings feedback;  // its update_period is set to control_period
 };

@@ -24,6 +24,7 @@
 
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
+#include "cfmpc/mujoco/mujoco_plant_settings.hpp"
 #include "cfmpc/sim/human_hand.hpp"
 #include "cfmpc/sim/model_errors.hpp"
 #include "cfmpc/sim/obstacle.hpp"
@@ -90,7 +91,7 @@ struct Scenario {
   PlantEngine plant_engine = PlantEngine::Builtin;
   SimulatorSettings simulator;
   ModelErrors model_errors;        // plant.{joint_damping, armature, friction_loss, mass_scale, payload}
-  double mujoco_impedance = 0.05;   // plant.mujoco.impedance (MujocoPlantSettings::impedance)
+  double mujoco_impedance = MujocoPlantSettings{}.impedance;  // plant.mujoco.impedance
   std::vector<int> body_links;   // the links whose true contact force max_contact_force_N takes
   std::vector<ScenarioPhase> phases;
   int log_every = 10;            // control periods between rows of log.csv

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cfmpc/model/model.hpp"
+#include "cfmpc/spatial/inertia.hpp"
 
 namespace cfmpc {
 
@@ -22,11 +23,23 @@ struct ModelErrors {
   std::string payload_frame;      // a frame of the model (empty: the last link's own frame)
   Eigen::Vector3d payload_center = Eigen::Vector3d::Zero();  // [m], in payload_frame
 
+  static constexpr double kMaximumMassScale = 10.0;
+
   bool hasMassErrors() const { return mass_scale != 1.0 || payload_mass != 0.0; }
 
+  // A body's inertia with mass_scale applied (its centre of mass stays).
+  Inertia scaled(Inertia inertia) const {
+    inertia.mass *= mass_scale;
+    inertia.rotational_inertia *= mass_scale;
+    return inertia;
+  }
+  // The payload as a point mass in the frame of the link that carries payload_frame; `link` is set to
+  // that link (1..n). After validate().
+  Inertia payload(const Model& model, int& link) const;
+
   // Throws std::invalid_argument naming `where`, the field and the bad value: vectors of a size other
-  // than 0 or nv or with negative or non-finite entries, mass_scale not in (0, 10], a negative
-  // payload mass, an unknown payload frame.
+  // than 0 or nv or with negative or non-finite entries, mass_scale not in (0, kMaximumMassScale], a
+  // negative payload mass, an unknown payload frame or one on the fixed base.
   void validate(const Model& model, const std::string& where) const;
 };
 

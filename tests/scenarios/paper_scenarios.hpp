@@ -1,9 +1,14 @@
 #pragma once
 // The paper's two scenarios shortened by overrides, through the same contacts (link 3 on the box;
-// the wall at the end effector and the hand on link 3): what the figure tests run, on either plant.
+// the wall at the end effector and the hand on link 3), and the paper's figures as bounds on them:
+// what the figure tests run and check, on either plant.
+
+#include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
+
+#include "cfmpc/scenario/scenario_summary.hpp"
 
 namespace cfmpc::test {
 
@@ -37,6 +42,34 @@ inline std::vector<std::string> shortHybrid() {
       " {name: circle_with_human, start: 11.25, end: 17.5, position_axes: [y, z], force_link: 7, force_axes: [x], human_link: 3},"
       " {name: constant_pose, start: 18.5, end: 20.0, position_axes: [y, z], force_link: 7, force_axes: [x]}]",
   };
+}
+
+// Scenario 1 with feedback: link 3 leans on the box, below the barrier's λ_max, every update Ok.
+inline void expectObstacleBelowTheBarrier(const ScenarioSummary& s) {
+  ASSERT_FALSE(s.plant_failed);
+  EXPECT_EQ(s.max_contact_force_link, 3);  // the box touches link 3, as in the paper
+  EXPECT_GT(s.max_contact_force_N, 10.0) << "the arm must really lean on the box";
+  EXPECT_LE(s.max_contact_force_N, 15.0);  // paper: 14.74 N against λ_max = 15 N
+  ASSERT_EQ(s.status_counts.size(), 1u);
+  EXPECT_EQ(s.status_counts[0].first, "ok");
+}
+
+// Scenario 2 with feedback: the paper's RMSEs per phase, the hand pressing link 3 and kept below 15 N.
+inline void expectHybridWithinThePaper(const ScenarioSummary& s) {
+  ASSERT_FALSE(s.plant_failed);
+  const PhaseSummary* circle = s.phase("circle");
+  const PhaseSummary* human = s.phase("circle_with_human");
+  const PhaseSummary* still = s.phase("constant_pose");
+  ASSERT_TRUE(circle && human && still);
+  EXPECT_LE(circle->position_rmse_cm, 0.86);
+  EXPECT_LE(circle->force_rmse_N, 0.58);
+  EXPECT_LE(human->position_rmse_cm, 1.14);
+  EXPECT_LE(human->force_rmse_N, 0.89);
+  EXPECT_GT(human->max_human_force_N, 5.0) << "the hand must really press link 3";
+  EXPECT_LE(human->max_human_force_N, 15.0);
+  EXPECT_LE(s.max_contact_force_N, 15.0);  // links 1..6
+  EXPECT_LE(still->position_rmse_cm, 0.20);
+  EXPECT_LE(still->force_rmse_N, 0.10);
 }
 
 }  // namespace cfmpc::test
