@@ -34,7 +34,7 @@ find_package(Threads REQUIRED)  # RealTimeRunner's MPC thread
 set(cfmpc_warnings $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 
 # cfmpc::cfmpc — everything a controller needs, and the built-in simulator: model, dynamics, the
-# robot-free OCP core, the solver, the contact OCP, the MPC, sim. Eigen and urdfdom only.
+# robot-free OCP core, the solver, the contact OCP, the MPC, contact estimation, sim. Eigen and urdfdom only.
 add_library(cfmpc
   src/model/collision_shape.cpp
   src/model/model.cpp
@@ -44,6 +44,9 @@ add_library(cfmpc
   src/ocp/contact_ocp.cpp
   src/mpc/controller.cpp
   src/mpc/real_time_runner.cpp
+  src/estimation/contact_particle_filter.cpp
+  src/estimation/link_surface.cpp
+  src/estimation/momentum_observer.cpp
   src/sim/contact_feedback_channel.cpp
   src/sim/contact_material.cpp
   src/sim/convex_penetration.cpp

@@ -20,6 +20,7 @@ endfunction()
 cfmpc_add_benchmark(cfmpc_bench_dynamics bench_dynamics.cpp)
 cfmpc_add_benchmark(cfmpc_bench_solver bench_solver.cpp)
 cfmpc_add_benchmark(cfmpc_bench_mpc bench_mpc.cpp)
+cfmpc_add_benchmark(cfmpc_bench_estimation bench_estimation.cpp)
 target_link_libraries(cfmpc_bench_mpc PRIVATE cfmpc::scenario)  # the scenario files it times
 # The scenarios are not installed; the installed binary is pointed at them with --scenario-dir.
 target_compile_definitions(cfmpc_bench_mpc PRIVATE CFMPC_SOURCE_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")

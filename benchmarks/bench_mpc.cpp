@@ -27,6 +27,7 @@
 #include "cfmpc/scenario/scenario.hpp"
 #include "cfmpc/scenario/scenario_runner.hpp"
 #include "model_path.hpp"
+#include "repetitions.hpp"
 #include "mpc_protocol.hpp"
 
 namespace {
@@ -137,16 +138,8 @@ void BM_MpcUpdateConverged(benchmark::State& state) {
   replay(state, protocolRecording(static_cast<int>(state.range(0)), 10), false);
 }
 
-void statistics(benchmark::internal::Benchmark* b) {
-  b->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
-  b->ComputeStatistics("max", [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); });
-  b->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); });
-}
-
-void contactCounts(benchmark::internal::Benchmark* b) {
-  b->ArgName("contacts")->Arg(0)->Arg(1)->Arg(2);
-  statistics(b);
-}
+using cfmpc::bench::contactCounts;
+using cfmpc::bench::statistics;
 
 BENCHMARK(BM_MpcUpdate)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateConverged)->Apply(contactCounts);

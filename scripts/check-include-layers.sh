@@ -19,10 +19,11 @@ declare -A allowed=(
   [solver]="core base"
   [ocp]="core dynamics model spatial messages base"
   [mpc]="ocp solver core dynamics model spatial messages base"
-  [sim]="dynamics model spatial messages base"
-  [mujoco]="sim dynamics model spatial messages base"
-  [scenario]="mujoco sim mpc ocp solver core dynamics model spatial messages base"
-  [tools]="scenario mujoco sim mpc ocp solver core dynamics model spatial messages base"
+  [estimation]="dynamics model spatial messages base"
+  [sim]="estimation dynamics model spatial messages base"
+  [mujoco]="sim estimation dynamics model spatial messages base"
+  [scenario]="mujoco sim estimation mpc ocp solver core dynamics model spatial messages base"
+  [tools]="scenario mujoco sim estimation mpc ocp solver core dynamics model spatial messages base"
 )
 
 # The layer of a path relative to include/cfmpc or src: its first folder, or base for a top-level file.

@@ -109,6 +109,12 @@ world:
 feedback:
   mode: estimator               # MCP-EP: 2.2 kHz, 0.16 cm / 0.01 N with one contact; 0.6 kHz, 1.08 cm / 2 N with two
   seed: 1
+  # With mode: proprioceptive (--set feedback.mode=proprioceptive) the feedback comes from the joint
+  # torques alone. The tool pushes the wall along its axis, through the wrist's centre: joints 5–7
+  # feel nothing, and the same line through the elbow explains the torques as well. The task knows
+  # its contact is the tool's: a new contact elsewhere pays 10 (χ²).
+  proprioceptive:
+    link_penalty: [10, 10, 10, 10, 10, 10, 0]
 
 plant:
   sub_steps: 10

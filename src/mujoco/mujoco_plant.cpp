@@ -223,7 +223,7 @@ std::mutex& loadMutex() {
 struct MujocoPlant::State {
   State(const Model& m, Environment e, std::vector<HumanHand> h, const MujocoPlantSettings& s)
       : model(m), settings(s), environment(std::move(e)), hands(std::move(h)), kinematics(model),
-        channel(model.numLinks() - 1, [&] {
+        channel(model, [&] {
           ContactFeedbackChannelSettings c = s.feedback;
           c.update_period = s.control_period;
           return c;
@@ -262,6 +262,7 @@ struct MujocoPlant::State {
   void readContacts();
   void publish();
   bool stateIsFinite() const;
+  void addJointTorque(double weight);
   // MuJoCo's qpos in cfmpc's joint order.
   void readJointPositions(Eigen::VectorXd& q) const {
     for (int i = 0; i < model.nq(); ++i) q(i) = d->qpos[qpos_address[static_cast<size_t>(i)]];
@@ -274,6 +275,32 @@ struct MujocoPlant::State {
            d->warning[mjWARN_CONTACTFULL].number + d->warning[mjWARN_CNSTRFULL].number;
   }
 };
+
+// What a link-side joint torque sensor reads over the step just taken (mj_step leaves that step's
+// forces and acceleration): the applied torque, the passive forces (damping), the joints' own
+// constraint forces (friction loss, limits), less the rotor's share A q̈ of the armature, which sits
+// on the motor side. Contacts are not in it. Added to report.joint_torque with `weight`.
+void MujocoPlant::State::addJointTorque(double weight) {
+  const int n = model.nv();
+  for (int i = 0; i < n; ++i) {
+    const int dof = dof_address[static_cast<size_t>(i)];
+    report.joint_torque(i) += weight * (d->qfrc_applied[dof] + d->qfrc_passive[dof] - m->dof_armature[dof] * d->qacc[dof]);
+  }
+  const bool sparse = mj_isSparse(m.get()) != 0;
+  for (int row = 0; row < d->nefc; ++row) {
+    const int type = d->efc_type[row];
+    if (type != mjCNSTR_FRICTION_DOF && type != mjCNSTR_LIMIT_JOINT) continue;
+    const int entries = sparse ? d->efc_J_rownnz[row] : m->nv;
+    for (int k = 0; k < entries; ++k) {
+      const int address = sparse ? d->efc_J_rowadr[row] + k : row * m->nv + k;
+      const int dof = sparse ? d->efc_J_colind[address] : k;
+      const double coefficient = d->efc_J[address];
+      if (coefficient == 0.0) continue;
+      for (int i = 0; i < n; ++i)
+        if (dof_address[static_cast<size_t>(i)] == dof) report.joint_torque(i) += weight * coefficient * d->efc_force[row];
+    }
+  }
+}
 
 void MujocoPlant::State::placeHands(double t) {
   for (size_t h = 0; h < hands.size(); ++h) {
@@ -530,6 +557,7 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
   s.result.q = Eigen::VectorXd::Zero(n);
   s.result.v = Eigen::VectorXd::Zero(n);
   s.report.applied_torque = Eigen::VectorXd::Zero(n);
+  s.report.joint_torque = Eigen::VectorXd::Zero(n);
   s.report.torque_clamped = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(n, false);
   s.report.beyond_limit = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(n, false);
   reset(s.result.q, s.result.v, 0.0);
@@ -555,10 +583,13 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
   s.placeHands(time);
   mj_forward(s.m.get(), s.d.get());
   s.readContacts();
-  s.channel.reset(time);
-  s.channel.update(time, s.result.contacts);
   s.report.status = PlantStatus::Ok;
   s.report.applied_torque.setZero();
+  s.report.joint_torque.setZero();
+  s.readJointPositions(s.joint_q);
+  for (int i = 0; i < n; ++i) s.result.v(i) = v(i);
+  s.channel.reset(time);
+  s.channel.update(time, s.result.contacts, JointSensing{s.joint_q, s.result.v, s.report.joint_torque});
   s.report.torque_clamped.setConstant(false);
   s.report.beyond_limit.setConstant(false);
   s.report.any_torque_clamped = s.report.any_beyond_limit = false;
@@ -585,10 +616,12 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
   const int bad_before = s.badWarnings();
 
   bool failed = false;
+  s.report.joint_torque.setZero();
   for (int k = 0; k < s.settings.sub_steps && !failed; ++k) {
     s.placeHands(d->time);
     for (int i = 0; i < n; ++i) d->qfrc_applied[s.dof_address[static_cast<size_t>(i)]] = s.report.applied_torque(i);
     mj_step(m, d);
+    s.addJointTorque(1.0 / s.settings.sub_steps);
     failed = !s.stateIsFinite() || s.badWarnings() != bad_before;
     for (int i = 0; i < n; ++i) {
       const double qi = d->qpos[s.qpos_address[static_cast<size_t>(i)]];
@@ -611,7 +644,9 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
   // need a forward pass.
   mj_forward(m, d);
   s.readContacts();
-  s.channel.update(d->time, s.result.contacts);
+  s.readJointPositions(s.joint_q);
+  for (int i = 0; i < n; ++i) s.result.v(i) = d->qvel[s.dof_address[static_cast<size_t>(i)]];
+  s.channel.update(d->time, s.result.contacts, JointSensing{s.joint_q, s.result.v, s.report.joint_torque});
   s.publish();
   return s.result;
 }

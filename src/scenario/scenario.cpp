@@ -345,6 +345,43 @@ ContactEstimatorPerformance readEstimator(const Field& f, ContactEstimatorPerfor
   return performance;
 }
 
+void readProprioceptive(const Field& f, int n, ProprioceptiveFeedbackSettings& p) {
+  f.expectMap({"observer_gain", "rate", "latency", "position_noise", "velocity_noise", "torque_noise", "max_contacts",
+               "particles_per_contact", "exploration_particles_per_link", "friction_coefficient", "residual_floor",
+               "detection_threshold", "new_contact_gain", "removal_gain", "force_prior", "distal_link_penalty", "link_penalty", "memory",
+               "settle_time"});
+  ContactParticleFilterSettings& l = p.localizer;
+  if (f.has("observer_gain")) {
+    p.observer.gain = f["observer_gain"].positive(" 1/s");
+    // The observer samples once per control period (the plant's, 1 ms here): K_O Δ < 1 keeps the
+    // discrete residual monotone (estimation/momentum_observer.hpp).
+    if (p.observer.gain * RigidBodyPlantSettings{}.control_period >= 1.0)
+      f["observer_gain"].fail("a gain < " + std::to_string(std::lround(1.0 / RigidBodyPlantSettings{}.control_period)) +
+                              " 1/s (gain × control period < 1)");
+  }
+  if (f.has("rate")) p.rate = f["rate"].positive(" Hz");
+  p.latency = f.has("latency") ? f["latency"].nonNegative(" s") : 1.0 / p.rate;
+  if (f.has("position_noise")) p.position_noise = f["position_noise"].nonNegative(" rad");
+  if (f.has("velocity_noise")) p.velocity_noise = f["velocity_noise"].nonNegative(" rad/s");
+  if (f.has("torque_noise")) p.torque_noise = f["torque_noise"].nonNegative(" N m");
+  if (f.has("max_contacts")) l.max_contacts = f["max_contacts"].integerIn(1, 7);
+  if (f.has("particles_per_contact")) l.particles_per_contact = f["particles_per_contact"].integerIn(2, 100000);
+  if (f.has("exploration_particles_per_link"))
+    l.exploration_particles_per_link = f["exploration_particles_per_link"].integerIn(1, 100000);
+  if (f.has("friction_coefficient")) l.friction_coefficient = f["friction_coefficient"].nonNegative("");
+  if (f.has("residual_floor")) p.residual_floor = f["residual_floor"].nonNegative(" N m");
+  if (f.has("detection_threshold")) l.detection_threshold = f["detection_threshold"].positive("");
+  if (f.has("new_contact_gain")) l.new_contact_gain = f["new_contact_gain"].positive("");
+  if (f.has("removal_gain")) l.removal_gain = f["removal_gain"].nonNegative("");
+  if (l.removal_gain > l.new_contact_gain)
+    f[f.has("removal_gain") ? "removal_gain" : "new_contact_gain"].fail("removal_gain <= new_contact_gain (else a contact just found is dropped)");
+  if (f.has("force_prior")) l.force_prior = f["force_prior"].positive(" N");
+  if (f.has("distal_link_penalty")) l.distal_link_penalty = f["distal_link_penalty"].nonNegative("");
+  if (f.has("link_penalty")) l.link_penalty = f["link_penalty"].jointValues(n, "");
+  if (f.has("memory")) l.memory = f["memory"].positive(" s");
+  if (f.has("settle_time")) l.settle_time = f["settle_time"].nonNegative(" s");
+}
+
 void readController(const Field& f, const Model& model, Scenario& s) {
   f.expectMap({"horizon", "time_step", "integrator", "end_effector_frame", "solver_iterations", "environment_stiffness",
                "use_contact_feedback", "contact_model", "force_direction_time_constant", "feedback_policy", "update_mode", "warm_start",
@@ -634,12 +671,15 @@ Scenario convert(const Field& root, const std::string& file) {
   readReference(root["reference"], model, s);
   if (root.has("feedback")) {
     const Field f = root["feedback"];
-    f.expectMap({"mode", "single_contact", "multiple_contacts", "seed"});
+    f.expectMap({"mode", "single_contact", "multiple_contacts", "proprioceptive", "seed"});
     ContactFeedbackChannelSettings& c = s.simulator.feedback;
     if (f.has("mode"))
-      c.mode = f["mode"].choice<FeedbackMode>({{"estimator", FeedbackMode::Estimator}, {"ground_truth", FeedbackMode::GroundTruth}});
+      c.mode = f["mode"].choice<FeedbackMode>({{"estimator", FeedbackMode::Estimator},
+                                               {"ground_truth", FeedbackMode::GroundTruth},
+                                               {"proprioceptive", FeedbackMode::Proprioceptive}});
     if (f.has("single_contact")) c.single_contact = readEstimator(f["single_contact"], c.single_contact);
     if (f.has("multiple_contacts")) c.multiple_contacts = readEstimator(f["multiple_contacts"], c.multiple_contacts);
+    if (f.has("proprioceptive")) readProprioceptive(f["proprioceptive"], n, c.proprioceptive);
     if (f.has("seed")) {
       const int seed = f["seed"].integer("an integer >= 0");
       if (seed < 0) f["seed"].fail("an integer >= 0");

@@ -4,17 +4,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cfmpc {
 
 ScenarioMetrics::ScenarioMetrics(const Scenario& scenario, const Model& model, long periods)
     : windows_(scenario.phases),
       body_(static_cast<size_t>(model.nq()) + 1, false),
-      phases_(scenario.phases.size()) {
+      phases_(scenario.phases.size()),
+      control_period_(scenario.simulator.plant.control_period),
+      truly_in_contact_(static_cast<size_t>(model.nq()) + 1, 0),
+      falsely_reported_(static_cast<size_t>(model.nq()) + 1, 0),
+      onset_time_(static_cast<size_t>(model.nq()) + 1, std::numeric_limits<double>::quiet_NaN()) {
   running_.name = scenario.name;
   running_.contact_feedback = scenario.controller.use_contact_feedback;
   running_.update_mode = toString(scenario.update_mode);
   running_.plant = toString(scenario.plant_engine);
+  const FeedbackMode mode = scenario.simulator.feedback.mode;
+  running_.feedback_mode = mode == FeedbackMode::GroundTruth ? "ground_truth"
+                           : mode == FeedbackMode::Estimator ? "estimator"
+                                                             : "proprioceptive";
   for (int k : scenario.body_links) body_[static_cast<size_t>(k)] = true;
   solve_times_.reserve(static_cast<size_t>(std::max(0L, periods)));
 }
@@ -28,6 +37,52 @@ void ScenarioMetrics::sample(const PeriodRecord& record) {
   sampleContacts(record);
   sampleOnset(record);
   samplePhases(record);
+  sampleFeedback(record);
+}
+
+void ScenarioMetrics::sampleFeedback(const PeriodRecord& record) {
+  FeedbackAccuracySummary& a = running_.feedback_accuracy;
+  const auto named = [&](int link) -> const ContactFeedback* {
+    for (const ContactFeedback& f : record.feedback)
+      if (f.link == link) return &f;
+    return nullptr;
+  };
+  const Span<TrueContact> truth = record.step->contacts;
+  const int count = static_cast<int>(truth.size());
+  FeedbackCaseSummary* summary = count == 1 ? &a.one_contact : count == 2 ? &a.two_contacts : nullptr;
+  FeedbackCase* sums = count == 1 ? &feedback_cases_[0] : count == 2 ? &feedback_cases_[1] : nullptr;
+  if (summary) ++summary->periods;
+  std::vector<char>& was = truly_in_contact_;
+  for (size_t k = 1; k < was.size(); ++k) {
+    const TrueContact* c = record.step->contactOf(static_cast<int>(k));
+    const ContactFeedback* f = named(static_cast<int>(k));
+    if (c && !was[k]) {  // an onset: pending until the feedback names the link
+      ++a.onsets;
+      onset_time_[k] = record.time;
+    }
+    if (c && f && !std::isnan(onset_time_[k])) {
+      const double delay = record.time - onset_time_[k];
+      ++a.detected_onsets;
+      delay_sum_ += delay;
+      a.detection_delay_max_ms = std::isnan(a.detection_delay_max_ms) ? 1e3 * delay : std::max(a.detection_delay_max_ms, 1e3 * delay);
+      onset_time_[k] = std::numeric_limits<double>::quiet_NaN();
+    }
+    if (!c) onset_time_[k] = std::numeric_limits<double>::quiet_NaN();
+    if (c && summary) {
+      if (f) {
+        ++summary->matched;
+        sums->point_sum += (f->point - c->point).squaredNorm();
+        sums->force_sum += (f->force - c->force).squaredNorm();
+      } else {
+        ++summary->missed;
+      }
+    }
+    const bool falsely = f && !c;
+    if (falsely && !falsely_reported_[k]) ++a.false_contacts;
+    if (falsely) a.false_contact_time_s += control_period_;
+    falsely_reported_[k] = falsely ? 1 : 0;
+    was[k] = c ? 1 : 0;
+  }
 }
 
 void ScenarioMetrics::sampleContacts(const PeriodRecord& record) {
@@ -116,6 +171,14 @@ ScenarioSummary ScenarioMetrics::summary() const {
   for (int s = 0; s < kControllerStatusCount; ++s)
     if (status_counts_[static_cast<size_t>(s)] > 0)
       summary.status_counts.emplace_back(toString(static_cast<ControllerStatus>(s)), status_counts_[static_cast<size_t>(s)]);
+  FeedbackAccuracySummary& accuracy = summary.feedback_accuracy;
+  FeedbackCaseSummary* cases[2] = {&accuracy.one_contact, &accuracy.two_contacts};
+  for (int c = 0; c < 2; ++c)
+    if (cases[c]->matched > 0) {
+      cases[c]->point_rmse_cm = 100.0 * std::sqrt(feedback_cases_[c].point_sum / cases[c]->matched);
+      cases[c]->force_rmse_N = std::sqrt(feedback_cases_[c].force_sum / cases[c]->matched);
+    }
+  if (accuracy.detected_onsets > 0) accuracy.detection_delay_mean_ms = 1e3 * delay_sum_ / accuracy.detected_onsets;
   for (size_t p = 0; p < phases_.size(); ++p) {
     const ScenarioPhase& window = windows_[p];
     const Phase& a = phases_[p];

@@ -61,8 +61,21 @@ std::string toJson(const ScenarioSummary& s) {
     << ",\n  \"iterations_mean\": " << number(s.iterations_mean) << ",\n  \"status_counts\": {";
   for (size_t i = 0; i < s.status_counts.size(); ++i)
     j << (i ? ", " : "") << quoted(s.status_counts[i].first) << ": " << s.status_counts[i].second;
+  const FeedbackAccuracySummary& a = s.feedback_accuracy;
+  const auto contactCase = [&](const FeedbackCaseSummary& c) {
+    std::ostringstream o;
+    o << "{\"periods\": " << c.periods << ", \"matched\": " << c.matched << ", \"missed\": " << c.missed
+      << ", \"point_rmse_cm\": " << number(c.point_rmse_cm) << ", \"force_rmse_N\": " << number(c.force_rmse_N) << "}";
+    return o.str();
+  };
   j << "},\n  \"torque_clamped_periods\": " << s.torque_clamped_periods
-    << ",\n  \"plant_failed\": " << (s.plant_failed ? "true" : "false") << "\n}\n";
+    << ",\n  \"plant_failed\": " << (s.plant_failed ? "true" : "false")
+    << ",\n  \"feedback_mode\": " << quoted(s.feedback_mode)
+    << ",\n  \"feedback_accuracy\": {\"one_contact\": " << contactCase(a.one_contact)
+    << ", \"two_contacts\": " << contactCase(a.two_contacts) << ", \"onsets\": " << a.onsets
+    << ", \"detected_onsets\": " << a.detected_onsets << ", \"detection_delay_mean_ms\": " << number(a.detection_delay_mean_ms)
+    << ", \"detection_delay_max_ms\": " << number(a.detection_delay_max_ms) << ", \"false_contacts\": " << a.false_contacts
+    << ", \"false_contact_time_s\": " << number(a.false_contact_time_s) << "}\n}\n";
   return j.str();
 }
 
@@ -90,6 +103,13 @@ std::string toText(const ScenarioSummary& s) {
     << s.solve_time_max_ms << " ms, iterations mean " << s.iterations_mean << "; status";
   for (const auto& c : s.status_counts) t << " " << c.first << " " << c.second;
   t << "; torque clamped in " << s.torque_clamped_periods << " periods\n";
+  const FeedbackAccuracySummary& a = s.feedback_accuracy;
+  t << "  feedback (" << s.feedback_mode << "): one contact " << a.one_contact.point_rmse_cm << " cm / " << a.one_contact.force_rmse_N
+    << " N (" << a.one_contact.missed << " of " << a.one_contact.matched + a.one_contact.missed << " missed), two contacts "
+    << a.two_contacts.point_rmse_cm << " cm / " << a.two_contacts.force_rmse_N << " N (" << a.two_contacts.missed << " of "
+    << a.two_contacts.matched + a.two_contacts.missed << " missed); onsets detected " << a.detected_onsets << " of " << a.onsets
+    << ", delay mean " << a.detection_delay_mean_ms << " ms, max " << a.detection_delay_max_ms << " ms; false contacts "
+    << a.false_contacts << " (" << a.false_contact_time_s << " s)\n";
   return t.str();
 }
 

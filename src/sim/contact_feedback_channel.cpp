@@ -2,6 +2,8 @@
 
 #include "cfmpc/sim/contact_feedback_channel.hpp"
 
+#include "cfmpc/dynamics/crba.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,7 +11,13 @@
 
 namespace cfmpc {
 
+ContactFeedbackChannel::ContactFeedbackChannel(const Model& model, const ContactFeedbackChannelSettings& settings)
+    : ContactFeedbackChannel(model.numLinks() - 1, settings, &model) {}
+
 ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChannelSettings& settings)
+    : ContactFeedbackChannel(n, settings, nullptr) {}
+
+ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChannelSettings& settings, const Model* model)
     : n_(n), settings_(settings), delivered_in_contact_(static_cast<size_t>(n + 1), 0), random_(settings.seed) {
   if (n < 1) throw std::invalid_argument("ContactFeedbackChannel: n = " + std::to_string(n) + ", expected >= 1 link");
   const auto check = [](const ContactEstimatorPerformance& f, const char* which) {
@@ -27,12 +35,43 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
   if (!(std::isfinite(settings_.update_period) && settings_.update_period > 0.0))
     throw std::invalid_argument("ContactFeedbackChannelSettings.update_period = " + std::to_string(settings_.update_period) +
                                 ", expected finite and > 0 s");
+  const bool proprioceptive = settings_.mode == FeedbackMode::Proprioceptive;
+  if (proprioceptive) {
+    if (model == nullptr)
+      throw std::invalid_argument("ContactFeedbackChannel: feedback mode proprioceptive needs the robot's model "
+                                  "(the constructor with a Model)");
+    const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
+    const auto fail = [](const char* what, double value, const char* expected) {
+      throw std::invalid_argument(std::string("ContactFeedbackChannelSettings.proprioceptive.") + what + " = " +
+                                  std::to_string(value) + ", expected " + expected);
+    };
+    if (!(std::isfinite(p.rate) && p.rate > 0.0)) fail("rate", p.rate, "finite and > 0 Hz");
+    if (!(std::isfinite(p.latency) && p.latency >= 0.0)) fail("latency", p.latency, "finite and >= 0 s");
+    if (!(std::isfinite(p.position_noise) && p.position_noise >= 0.0)) fail("position_noise", p.position_noise, "finite and >= 0 rad");
+    if (!(std::isfinite(p.velocity_noise) && p.velocity_noise >= 0.0)) fail("velocity_noise", p.velocity_noise, "finite and >= 0 rad/s");
+    if (!(std::isfinite(p.torque_noise) && p.torque_noise >= 0.0)) fail("torque_noise", p.torque_noise, "finite and >= 0 N m");
+    if (!(std::isfinite(p.residual_floor) && p.residual_floor >= 0.0)) fail("residual_floor", p.residual_floor, "finite and >= 0 N m");
+    if (p.residual_floor == 0.0 && p.velocity_noise == 0.0 && p.torque_noise == 0.0)
+      fail("residual_floor", 0.0, "> 0 N m when the sensors have no noise (the residual's σ would be 0)");
+    MomentumObserverSettings observer = p.observer;
+    observer.sample_period = settings_.update_period;
+    observer_ = std::make_unique<MomentumObserver>(*model, observer);
+    localizer_ = std::make_unique<ContactParticleFilter>(*model, p.localizer);
+    sensed_q_ = Eigen::VectorXd::Zero(model->nq());
+    sensed_v_ = Eigen::VectorXd::Zero(model->nv());
+    sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
+    inertia_data_ = std::make_unique<Data>(*model);
+    residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
+    model_ = std::make_unique<Model>(*model);
+  }
   const auto slots = [&](Sample& s) { s.contacts.assign(static_cast<size_t>(n), ContactFeedback{}); };
   slots(truth_);
   slots(delivered_);
   // In flight at once: the runs within the longest latency plus those of one update period.
-  const double fastest = std::max(settings_.single_contact.rate, settings_.multiple_contacts.rate);
-  const double longest = std::max(settings_.single_contact.latency, settings_.multiple_contacts.latency);
+  const double fastest = proprioceptive ? settings_.proprioceptive.rate
+                                        : std::max(settings_.single_contact.rate, settings_.multiple_contacts.rate);
+  const double longest = proprioceptive ? settings_.proprioceptive.latency
+                                        : std::max(settings_.single_contact.latency, settings_.multiple_contacts.latency);
   queue_.resize(static_cast<size_t>(std::ceil((longest + settings_.update_period) * fastest)) + 2);
   for (Sample& s : queue_) slots(s);
   reset(0.0);
@@ -50,9 +89,46 @@ void ContactFeedbackChannel::reset(double time) {
   deliveries_ = 0;
   random_.seed(settings_.seed);
   normal_.reset();
+  sensing_ = false;
+  last_estimate_ = time;
+  if (localizer_) localizer_->reset();
+}
+
+void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
+  sample.count = 0;
+  if (!sensing_) return;
+  // σ of the residual per joint (see ProprioceptiveFeedbackSettings): velocity noise through K_O M
+  // (a differenced white noise through the lag a = 1 − K_O Δ: variance 2/(1 + a) of the input's),
+  // torque noise through the lag, and the floor in quadrature.
+  const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
+  const double gain = observer_->settings().gain, step = gain * observer_->settings().sample_period;
+  crba(*model_, *inertia_data_, sensed_q_);
+  for (Eigen::Index i = 0; i < residual_sigma_.size(); ++i) {
+    const double velocity = gain * p.velocity_noise * inertia_data_->M.row(i).norm();
+    residual_sigma_(i) = std::sqrt(velocity * velocity * 2.0 / (2.0 - step) +
+                                   p.torque_noise * p.torque_noise * step / (2.0 - step) +
+                                   p.residual_floor * p.residual_floor);
+  }
+  localizer_->update(sensed_q_, observer_->residual(), tick - last_estimate_, residual_sigma_);
+  last_estimate_ = tick;
+  for (const ContactFeedback& c : localizer_->contacts())
+    if (sample.count < n_) sample.contacts[static_cast<size_t>(sample.count++)] = c;
 }
 
 void ContactFeedbackChannel::measure(double tick) {
+  if (settings_.mode == FeedbackMode::Proprioceptive) {
+    if (queue_size_ == queue_.size()) {  // as below
+      queue_head_ = (queue_head_ + 1) % queue_.size();
+      --queue_size_;
+    }
+    Sample& s = queue_[(queue_head_ + queue_size_++) % queue_.size()];
+    s.measured_at = tick;
+    s.deliver_at = std::max(tick + settings_.proprioceptive.latency, last_delivery_);
+    last_delivery_ = s.deliver_at;
+    estimate(s, tick);
+    next_run_ = tick + 1.0 / settings_.proprioceptive.rate;
+    return;
+  }
   const ContactEstimatorPerformance& estimator = truth_.count >= 2 ? settings_.multiple_contacts : settings_.single_contact;
   if (queue_size_ == queue_.size()) {  // cannot happen with updates every update_period; drop the oldest
     queue_head_ = (queue_head_ + 1) % queue_.size();
@@ -85,11 +161,18 @@ void ContactFeedbackChannel::deliver(const Sample& sample) {
   ++deliveries_;
 }
 
-void ContactFeedbackChannel::update(double time, Span<TrueContact> truth) {
+void ContactFeedbackChannel::update(double time, Span<TrueContact> truth, const JointSensing& joints) {
+  advance(time, truth, &joints);
+}
+
+void ContactFeedbackChannel::update(double time, Span<TrueContact> truth) { advance(time, truth, nullptr); }
+
+void ContactFeedbackChannel::advance(double time, Span<TrueContact> truth, const JointSensing* joints) {
   // Run starts are sums of periods; a tolerance keeps one landing on an update time from slipping.
   const double tolerance = 1e-9 * std::max(1.0, std::abs(time));
-  if (settings_.mode == FeedbackMode::Estimator)
-    while (next_run_ < time - tolerance) measure(next_run_);  // these runs saw the previous truth
+  const bool proprioceptive = settings_.mode == FeedbackMode::Proprioceptive;
+  if (settings_.mode != FeedbackMode::GroundTruth)
+    while (next_run_ < time - tolerance) measure(next_run_);  // these runs saw the previous readings
   truth_.measured_at = time;
   truth_.count = 0;
   for (const TrueContact& c : truth) {
@@ -103,11 +186,28 @@ void ContactFeedbackChannel::update(double time, Span<TrueContact> truth) {
     deliver(truth_);
     return;
   }
+  if (proprioceptive && joints != nullptr) sense(*joints);
   while (next_run_ <= time + tolerance) measure(next_run_);
   while (queue_size_ > 0 && queue_[queue_head_].deliver_at <= time + tolerance) {
     deliver(queue_[queue_head_]);
     queue_head_ = (queue_head_ + 1) % queue_.size();
     --queue_size_;
+  }
+}
+
+void ContactFeedbackChannel::sense(const JointSensing& joints) {
+  const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
+  for (Eigen::Index i = 0; i < sensed_q_.size(); ++i) sensed_q_(i) = joints.q(i) + p.position_noise * normal_(random_);
+  for (Eigen::Index i = 0; i < sensed_v_.size(); ++i) {
+    sensed_v_(i) = joints.v(i) + p.velocity_noise * normal_(random_);
+    sensed_torque_(i) = joints.joint_torque(i) + p.torque_noise * normal_(random_);
+  }
+  if (!sensed_q_.allFinite() || !sensed_v_.allFinite()) return;  // a plant fault: keep the observer as it was
+  if (sensing_) {
+    observer_->update(sensed_q_, sensed_v_, sensed_torque_);
+  } else {
+    observer_->reset(sensed_q_, sensed_v_);  // sizes and values checked: it cannot throw here
+    sensing_ = true;
   }
 }
 

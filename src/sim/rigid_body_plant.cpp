@@ -47,6 +47,7 @@ RigidBodyPlant::RigidBodyPlant(const Model& model, const RigidBodyPlantSettings&
   torque_ = Eigen::VectorXd::Zero(nv);
   limit_torque_ = Eigen::VectorXd::Zero(nv);
   report_.applied_torque = Eigen::VectorXd::Zero(nv);
+  report_.joint_torque = Eigen::VectorXd::Zero(nv);
   report_.torque_clamped = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(nv, false);
   report_.beyond_limit = Eigen::Array<bool, Eigen::Dynamic, 1>::Constant(nv, false);
   reset(q_, v_, 0.0);
@@ -96,10 +97,12 @@ const PlantReport& RigidBodyPlant::step(const Eigen::Ref<const Eigen::VectorXd>&
   clampToEffortLimits(model_, command, report_.applied_torque);
   report_.torque_clamped = command.array().abs() > model_.effortLimit().array();
   report_.any_torque_clamped = report_.torque_clamped.any();
+  report_.joint_torque.setZero();
   for (int s = 0; s < settings_.sub_steps; ++s) {
     // data_ holds the kinematics at (q, v) here: from reset() or the end of the previous sub-step.
     const PointForces forces = external ? external->evaluate(time_, data_) : PointForces{};
     torque_ = report_.applied_torque - settings_.joint_damping.cwiseProduct(v_) + limitTorque(q_, v_);
+    report_.joint_torque += torque_ / static_cast<double>(settings_.sub_steps);
     for (int i = 0; i < model_.nq(); ++i) {
       if (q_(i) > model_.positionUpper()(i) || q_(i) < model_.positionLower()(i)) {
         report_.beyond_limit(i) = true;

@@ -71,7 +71,7 @@ Simulator::Simulator(const Model& model, Environment environment, std::vector<Hu
       environment_(std::move(environment)),
       hands_(std::move(hands)),
       contacts_(model),
-      channel_(model.numLinks() - 1, channelSettingsFor(settings)) {
+      channel_(model, channelSettingsFor(settings)) {
   if (!(std::isfinite(settings_.smallest_effective_mass) && settings_.smallest_effective_mass > 0.0))
     throw std::invalid_argument("SimulatorSettings: smallest_effective_mass = " +
                                 std::to_string(settings_.smallest_effective_mass) + ", expected finite and > 0 kg");
@@ -100,7 +100,7 @@ void Simulator::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::R
   contacts_fresh_ = true;
   contacts_time_ = time;
   channel_.reset(time);
-  channel_.update(time, contacts_.active());
+  channel_.update(time, contacts_.active(), JointSensing{plant_.q(), plant_.v(), plant_.report().joint_torque});
   result_.status = PlantStatus::Ok;
   publish();
 }
@@ -125,7 +125,7 @@ const PlantStep& Simulator::step(const Eigen::Ref<const Eigen::VectorXd>& comman
   contacts_.evaluate(plant_.model(), plant_.data(), environment_, hands_, plant_.time(), plant_.subStep());
   contacts_fresh_ = true;
   contacts_time_ = plant_.time();
-  channel_.update(plant_.time(), contacts_.active());
+  channel_.update(plant_.time(), contacts_.active(), JointSensing{plant_.q(), plant_.v(), report.joint_torque});
   publish();
   return result_;
 }

@@ -220,7 +220,17 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"unknown_payload_frame", "metrics:", "plant: {payload: {mass: 1.0, frame: tool0}}\nmetrics:",
                   "plant.payload.frame", "expected a frame of the model"},
         ErrorCase{"impedance_out_of_range", "metrics:", "plant: {engine: mujoco, mujoco: {impedance: 1.5}}\nmetrics:",
-                  "plant.mujoco.impedance", "expected a number in [0.01, 0.99]"}),
+                  "plant.mujoco.impedance", "expected a number in [0.01, 0.99]"},
+        ErrorCase{"unknown_feedback_mode", "metrics:", "feedback: {mode: sensors}\nmetrics:", "feedback.mode",
+                  "expected one of estimator, ground_truth, proprioceptive"},
+        ErrorCase{"observer_gain_too_high", "metrics:", "feedback: {mode: proprioceptive, proprioceptive: {observer_gain: 2000}}\nmetrics:",
+                  "feedback.proprioceptive.observer_gain", "expected a gain < 1000"},
+        ErrorCase{"removal_above_new_contact_gain", "metrics:",
+                  "feedback: {mode: proprioceptive, proprioceptive: {removal_gain: 40}}\nmetrics:",
+                  "feedback.proprioceptive.removal_gain", "expected removal_gain <= new_contact_gain"},
+        ErrorCase{"link_penalty_of_wrong_size", "metrics:",
+                  "feedback: {mode: proprioceptive, proprioceptive: {link_penalty: [1, 2]}}\nmetrics:",
+                  "feedback.proprioceptive.link_penalty", "expected a list of 7 finite numbers"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
 TEST(ScenarioLoader, OverrideErrorsNameTheKey) {

@@ -1,6 +1,7 @@
 // Simulator::step allocates nothing once built, counted by tests/support/count_allocations while
 // the simulator steps through contacts of every kind (GJK/EPA, closed forms, friction, the hand)
-// with the estimator channel's noise.
+// with the estimator channel's noise, and again with the proprioceptive channel (its momentum
+// observer every period, its contact particle filter at its rate) while the hand presses the arm.
 
 #include <gtest/gtest.h>
 
@@ -38,6 +39,26 @@ TEST(SimulatorAllocation, StepAllocatesNothing) {
   EXPECT_TRUE(steps.all_ok);
   EXPECT_GE(steps.most_contacts, 2u);  // the steps exercised several contacts at once
   EXPECT_GT(steps.feedback, 0u);
+}
+
+TEST(SimulatorAllocation, ProprioceptiveStepAllocatesNothing) {
+  const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
+  Data data(model);
+  forwardKinematics(model, data, test::saggingStart());
+  const Eigen::Vector3d link3 = data.link_placement[3].act(Eigen::Vector3d(0, 0, 0.1));
+  ContactMaterial hand_material;
+  hand_material.stiffness = 1e3;
+  // From the first period on, the hand is 2.5 cm inside link 3's cylinder (r = 0.065 m + 0.04 m):
+  // the filter has a contact to track throughout.
+  const HumanHand hand(model, 3, 0.04, hand_material, {{0.0, link3 + Eigen::Vector3d(0, 0.08, 0)}});
+  SimulatorSettings settings;
+  settings.feedback.mode = FeedbackMode::Proprioceptive;
+  Simulator sim(model, test::obstaclesOfEveryKind(ContactMaterial{}), {hand}, settings);
+  const test::StepAllocations steps = test::countStepAllocations(sim, 1500);
+  EXPECT_EQ(steps.allocations, 0);
+  EXPECT_TRUE(steps.all_ok);
+  EXPECT_GE(steps.most_contacts, 1u);
+  EXPECT_GT(steps.feedback, 0u);  // the filter found and reported contacts: its whole path ran
 }
 
 }  // namespace

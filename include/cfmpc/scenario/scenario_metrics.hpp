@@ -45,6 +45,11 @@ class ScenarioMetrics {
   void sampleContacts(const PeriodRecord& record);
   void sampleOnset(const PeriodRecord& record);
   void samplePhases(const PeriodRecord& record);
+  void sampleFeedback(const PeriodRecord& record);
+
+  struct FeedbackCase {
+    double point_sum = 0.0, force_sum = 0.0;  // Σ ‖r̃ − r‖² [m²], Σ ‖λ̃ − λ‖² [N²] over matched contact-periods
+  };
 
   std::vector<ScenarioPhase> windows_;  // the scenario's phases
   ScenarioSummary running_;             // the figures taken period by period; summary() adds the rest
@@ -55,6 +60,13 @@ class ScenarioMetrics {
   std::array<int, kControllerStatusCount> status_counts_{};  // per ControllerStatus
   bool onset_in_contact_ = false;       // the onset link was in contact at the previous period
   double onset_contact_start_ = 0.0;    // [s] when its current contact began
+  // Feedback accuracy.
+  double control_period_ = 1e-3;        // [s]
+  FeedbackCase feedback_cases_[2];      // one, two true contacts
+  std::vector<char> truly_in_contact_;  // n+1, per link, at the previous period
+  std::vector<char> falsely_reported_;  // n+1, per link, at the previous period
+  std::vector<double> onset_time_;      // n+1, [s] when the link's contact began; NaN once detected
+  double delay_sum_ = 0.0;              // [s]
 };
 
 }  // namespace cfmpc

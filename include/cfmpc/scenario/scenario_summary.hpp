@@ -36,6 +36,29 @@ struct ContactOnsetSummary {
   int losses_after_settling = 0;    // contacts of the link ended after settled_time_s
 };
 
+// The contact feedback the controller was given against the true contacts (of every link), the
+// figures MCP-EP reports (issue 16): per contact case — control periods with one true contact, with
+// two — the RMSE of the point and of the force over the contact-periods whose link the feedback
+// named; how long after a link came into contact its feedback first named it; and feedback on links
+// with no true contact.
+struct FeedbackCaseSummary {
+  int periods = 0;   // control periods with this many true contacts
+  int matched = 0;   // of their contact-periods, those the feedback named the link of
+  int missed = 0;    // and those it did not
+  double point_rmse_cm = std::numeric_limits<double>::quiet_NaN();  // over the matched ones
+  double force_rmse_N = std::numeric_limits<double>::quiet_NaN();
+};
+
+struct FeedbackAccuracySummary {
+  FeedbackCaseSummary one_contact, two_contacts;
+  int onsets = 0;                // a link came into contact
+  int detected_onsets = 0;       // and its feedback named it before the contact ended
+  double detection_delay_mean_ms = std::numeric_limits<double>::quiet_NaN();
+  double detection_delay_max_ms = std::numeric_limits<double>::quiet_NaN();
+  int false_contacts = 0;        // episodes of feedback on a link without a true contact
+  double false_contact_time_s = 0.0;
+};
+
 struct ScenarioSummary {
   std::string name;
   bool contact_feedback = true;
@@ -55,6 +78,8 @@ struct ScenarioSummary {
   std::vector<std::pair<std::string, int>> status_counts;  // ControllerStatus name → updates
   int torque_clamped_periods = 0;  // control periods in which the plant clamped the command
   bool plant_failed = false;       // the plant rejected a command or its dynamics failed: the run stopped
+  std::string feedback_mode;       // ground_truth, estimator or proprioceptive
+  FeedbackAccuracySummary feedback_accuracy;
 
   // The phase of that name, or nullptr.
   const PhaseSummary* phase(const std::string& name) const;

@@ -11,6 +11,12 @@
 // With no contact the estimator runs at its single-contact rate. Ground-truth mode hands the true
 // contacts on unchanged, every control period.
 //
+// Proprioceptive mode does not look at the true contacts: it is fed what the arm's own sensors read
+// each period (JointSensing: q, q̇ and the link-side joint torque, to which it adds the sensors'
+// noise), runs a momentum observer on them every period for τ̂_ext (estimation/momentum_observer.hpp)
+// and, at its own rate, the contact particle filter (estimation/contact_particle_filter.hpp) on the
+// latest τ̂_ext and q; the filter's contacts are delivered after the latency, as above.
+//
 // Timing. The truth is known at each update(time) — once per control period. An estimator run
 // starting at t_k measures the truth of the latest update at or before t_k; the next run starts at
 // t_k + 1/rate (the rate for the number of contacts it measured); its estimate is delivered at
@@ -23,7 +29,12 @@
 #include <random>
 #include <vector>
 
+#include <memory>
+
+#include "cfmpc/estimation/contact_particle_filter.hpp"
+#include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/messages/contact_feedback.hpp"
+#include "cfmpc/model/data.hpp"
 #include "cfmpc/sim/plant.hpp"
 #include "cfmpc/span.hpp"
 
@@ -38,25 +49,63 @@ struct ContactEstimatorPerformance {
   double force_rmse = 0.01;        // [N], RMSE of the force's 3-vector error
 };
 
-enum class FeedbackMode { GroundTruth, Estimator };
+enum class FeedbackMode {
+  GroundTruth,     // the true contacts
+  Estimator,       // the true contacts as MCP-EP's published figures would report them
+  Proprioceptive,  // estimated from the joint sensors alone
+};
+
+// The arm's own sensors and the estimator run on them (FeedbackMode::Proprioceptive). The sensor
+// noise is Gaussian and white, σ per joint; the defaults are assumptions of this project (an LWR's
+// encoders resolve well below 1e-5 rad; its velocity is a filtered difference; its joint torque
+// sensors are taken as 0.05 N m), not published figures.
+//
+// The localizer weighs each joint's residual by the σ the sensors' noise gives it through the
+// observer (the velocity noise enters as K_O M σ_v, the torque noise as σ_τ √(K_O Δ / (2 − K_O Δ)),
+// from M at the sensed q at each run), with residual_floor added in quadrature for what the model
+// does not know; localizer.residual_noise is not used.
+struct ProprioceptiveFeedbackSettings {
+  MomentumObserverSettings observer;        // its sample_period is the channel's update_period
+  ContactParticleFilterSettings localizer;
+  double rate = 1000.0;          // [Hz], localizer runs per second
+  double latency = 1e-3;         // [s], from the measurement a run starts with to its delivery
+  double position_noise = 1e-5;  // σ [rad]
+  double velocity_noise = 1e-3;  // σ [rad/s]
+  double torque_noise = 0.05;    // σ [N m]
+  double residual_floor = 0.1;   // [N m], added in quadrature to each joint's residual σ
+};
+
+// What the arm's joint sensors would read at one instant, without their noise (the plant's truth).
+struct JointSensing {
+  const Eigen::VectorXd& q;             // nq [rad]
+  const Eigen::VectorXd& v;             // nv [rad/s]
+  const Eigen::VectorXd& joint_torque;  // nv [N m], link side, the mean over the period just ended (PlantReport)
+};
 
 struct ContactFeedbackChannelSettings {
   FeedbackMode mode = FeedbackMode::Estimator;
   ContactEstimatorPerformance single_contact{2200.0, 1.0 / 2200.0, 0.0016, 0.01};   // MCP-EP, one contact
   ContactEstimatorPerformance multiple_contacts{600.0, 1.0 / 600.0, 0.0108, 2.00};  // MCP-EP, two contacts
+  ProprioceptiveFeedbackSettings proprioceptive;
   double update_period = 1e-3;  // [s], how often update() is called: sizes the delivery queue
   std::uint64_t seed = 1;       // of the noise
 };
 
 class ContactFeedbackChannel {
  public:
-  // n: the number of links that can touch (the robot's moving links, 1..n). Throws
-  // std::invalid_argument naming a bad setting.
+  // For the robot `model` (its moving links 1..n can touch). Throws std::invalid_argument naming a
+  // bad setting.
+  ContactFeedbackChannel(const Model& model, const ContactFeedbackChannelSettings& settings = {});
+  // Without a model: any mode but Proprioceptive (which throws).
   ContactFeedbackChannel(int n, const ContactFeedbackChannelSettings& settings = {});
 
   // Forgets everything; the first estimator run starts at `time`.
   void reset(double time);
-  // The true contacts at `time` (non-decreasing between calls). No allocation.
+  // The true contacts and the joint sensors at `time` (non-decreasing between calls; the first call
+  // after reset() starts the observer). No allocation.
+  void update(double time, Span<TrueContact> truth, const JointSensing& joints);
+  // The same without joint sensors: in Proprioceptive mode nothing is measured and the feedback
+  // held.
   void update(double time, Span<TrueContact> truth);
 
   // The latest delivered feedback, one entry per link in contact (empty before the first delivery).
@@ -69,6 +118,9 @@ class ContactFeedbackChannel {
   double measuredAt() const { return delivered_.measured_at; }  // [s], time of the delivered measurement
   std::int64_t deliveries() const { return deliveries_; }
   const ContactFeedbackChannelSettings& settings() const { return settings_; }
+  // Proprioceptive mode: τ̂_ext at the latest update [N m], and the localizer (else nullptr).
+  const MomentumObserver* observer() const { return observer_.get(); }
+  const ContactParticleFilter* localizer() const { return localizer_.get(); }
 
  private:
   struct Sample {
@@ -78,7 +130,11 @@ class ContactFeedbackChannel {
     std::vector<ContactFeedback> contacts;                          // n slots
   };
 
+  ContactFeedbackChannel(int n, const ContactFeedbackChannelSettings& settings, const Model* model);
   void measure(double tick);
+  void estimate(Sample& sample, double tick);
+  void advance(double time, Span<TrueContact> truth, const JointSensing* joints);
+  void sense(const JointSensing& joints);
   void deliver(const Sample& sample);
 
   int n_;
@@ -93,6 +149,15 @@ class ContactFeedbackChannel {
   std::int64_t deliveries_ = 0;
   std::mt19937_64 random_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  // Proprioceptive mode.
+  std::unique_ptr<MomentumObserver> observer_;
+  std::unique_ptr<ContactParticleFilter> localizer_;
+  Eigen::VectorXd sensed_q_, sensed_v_, sensed_torque_;  // nq, nv, nv: the latest readings with noise
+  std::unique_ptr<Model> model_;                         // the nominal model, for M
+  std::unique_ptr<Data> inertia_data_;                   // for M at the sensed q
+  Eigen::VectorXd residual_sigma_;                       // nv [N m], the residual's σ per joint
+  bool sensing_ = false;                                 // the observer has started
+  double last_estimate_ = 0.0;                           // [s], the localizer's previous run
 };
 
 }  // namespace cfmpc

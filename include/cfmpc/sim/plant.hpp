@@ -48,6 +48,10 @@ struct TrueContact {
 struct PlantReport {
   PlantStatus status = PlantStatus::Ok;
   Eigen::VectorXd applied_torque;                        // nv [N m], the command after clamping to the effort limits
+  // nv [N m], what joint torque sensors on the link side read, averaged over the period: the torque
+  // the joints pass to the links (applied torque less damping and friction, plus joint-limit stops,
+  // less the rotor inertia's share), with no contact force in it.
+  Eigen::VectorXd joint_torque;
   Eigen::Array<bool, Eigen::Dynamic, 1> torque_clamped;  // nv, the command exceeded the effort limit
   Eigen::Array<bool, Eigen::Dynamic, 1> beyond_limit;    // nv, past a position limit at some sub-step
   bool any_torque_clamped = false;

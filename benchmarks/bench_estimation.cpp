@@ -1,0 +1,170 @@
+// The contact estimator's update on the KUKA LWR IV+ (models/lwr4plus.urdf), one call per
+// iteration, at a fixed generic q, as the proprioceptive feedback channel runs it:
+//   BM_ContactParticleFilterUpdate/contacts:0  τ̂_ext = noise only (nothing detected);
+//   BM_ContactParticleFilterUpdate/contacts:1  10 N along the inward normal at a point of link 7, plus noise;
+//   BM_ContactParticleFilterUpdate/contacts:2  the same plus 10 N on link 3 (the hybrid scenario's
+//                                              pair), plus noise;
+//   BM_MomentumObserverUpdate                  MomentumObserver::update on a sampled trajectory.
+// The noise is σ = 0.05 N m per joint (a fixed sequence of 4096 draws, cycled), the filter's
+// residual_noise the same, its other settings the defaults (μ = 0.3: 4 columns per contact). Before
+// timing it is warmed up for 400 runs, and the benchmark is skipped with an error if it then tracks
+// another number of contacts than its argument. With the pair on links 7 and 3 it tracks links 7 and
+// 2 (a normal push on link 3 loads joints 1 and 2 only; see contact_particle_filter.hpp).
+// Counters: per-call median and worst wall time [µs] of the repetition, rate_Hz = 1e6 / median.
+// Targets to compare with (not asserted): ≥ 2.2 kHz with one contact, ≥ 0.6 kHz with two (MCP-EP).
+//
+// Usage: cfmpc_bench_estimation [benchmark flags] [path/to/lwr4plus.urdf]
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/estimation/contact_particle_filter.hpp"
+#include "cfmpc/estimation/momentum_observer.hpp"
+#include "cfmpc/model/urdf.hpp"
+#include "model_path.hpp"
+#include "repetitions.hpp"
+
+namespace {
+
+std::string g_urdf_path;
+
+const cfmpc::Model& model() {
+  static const cfmpc::Model m = cfmpc::loadUrdf(g_urdf_path);
+  return m;
+}
+
+Eigen::VectorXd genericQ() { return (Eigen::VectorXd(7) << 0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.2).finished(); }
+
+// τ of 10 N along the inward normal at sample `index` of `link`'s surface.
+Eigen::VectorXd normalContactTorque(const cfmpc::ContactParticleFilter& filter, const cfmpc::Data& data, int link,
+                                    size_t index) {
+  const cfmpc::SurfacePoint& s = filter.surface(link).samples().at(index);
+  const Eigen::Vector3d force = -10.0 * (data.link_placement[static_cast<size_t>(link)].rotation * s.outward_normal);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, data.n);
+  cfmpc::pointJacobian(data, link, s.point, J);
+  return J.transpose() * force;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  return v[mid];
+}
+
+void perCallCounters(benchmark::State& state, const std::vector<double>& call_us) {
+  const double mid = median(call_us);
+  state.counters["median_us"] = mid;
+  state.counters["worst_us"] = call_us.empty() ? std::nan("") : *std::max_element(call_us.begin(), call_us.end());
+  state.counters["rate_Hz"] = 1e6 / mid;
+  state.SetItemsProcessed(static_cast<int64_t>(call_us.size()));
+}
+
+void BM_ContactParticleFilterUpdate(benchmark::State& state) {
+  const int contacts = static_cast<int>(state.range(0));
+  const cfmpc::Model& m = model();
+  cfmpc::Data data(m);
+  const Eigen::VectorXd q = genericQ();
+  cfmpc::forwardKinematics(m, data, q);
+  constexpr double kSigma = 0.05;  // [N m]
+  cfmpc::ContactParticleFilterSettings settings;
+  settings.residual_noise = kSigma;
+  cfmpc::ContactParticleFilter filter(m, settings);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
+  if (contacts >= 1) tau += normalContactTorque(filter, data, 7, 0);
+  if (contacts >= 2) tau += normalContactTorque(filter, data, 3, 137);
+  constexpr int kDraws = 4096;
+  Eigen::MatrixXd noisy(7, kDraws);
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, kSigma);
+  for (int k = 0; k < kDraws; ++k)
+    for (int i = 0; i < 7; ++i) noisy(i, k) = tau(i) + noise(random);
+  int draw = 0;
+  for (int run = 0; run < 400; ++run) filter.update(q, noisy.col(draw++ % kDraws), 1e-3);
+  if (static_cast<int>(filter.contacts().size()) != contacts) {
+    state.SkipWithError(("after the warm-up the filter tracks " + std::to_string(filter.contacts().size()) +
+                         " contacts, not " + std::to_string(contacts)).c_str());
+    return;
+  }
+  std::vector<double> call_us;
+  call_us.reserve(static_cast<size_t>(state.max_iterations));
+  size_t tracked = 0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    filter.update(q, noisy.col(draw++ % kDraws), 1e-3);
+    const auto stop = std::chrono::steady_clock::now();
+    call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    tracked += filter.contacts().size();
+    benchmark::DoNotOptimize(filter.residualCost());
+    benchmark::ClobberMemory();
+  }
+  perCallCounters(state, call_us);
+  state.counters["contacts"] = call_us.empty() ? 0.0 : static_cast<double>(tracked) / static_cast<double>(call_us.size());
+}
+
+void BM_MomentumObserverUpdate(benchmark::State& state) {
+  const cfmpc::Model& m = model();
+  cfmpc::MomentumObserver observer(m);
+  const int samples = 256;
+  Eigen::MatrixXd qs(7, samples), vs(7, samples), taus(7, samples);
+  for (int k = 0; k < samples; ++k) {
+    const double t = 1e-3 * k;
+    for (int i = 0; i < 7; ++i) {
+      qs(i, k) = 0.3 * std::sin(3.0 * t + i);
+      vs(i, k) = 0.9 * std::cos(3.0 * t + i);
+      taus(i, k) = 5.0 * std::sin(2.0 * t - i);
+    }
+  }
+  observer.reset(qs.col(0), vs.col(0));
+  std::vector<double> call_us;
+  call_us.reserve(static_cast<size_t>(state.max_iterations));
+  int k = 1;
+  for (auto _ : state) {
+    if (k == samples) {
+      state.PauseTiming();
+      observer.reset(qs.col(0), vs.col(0));
+      k = 1;
+      state.ResumeTiming();
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::VectorXd& r = observer.update(qs.col(k), vs.col(k), taus.col(k));
+    const auto stop = std::chrono::steady_clock::now();
+    call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    benchmark::DoNotOptimize(r.data());
+    benchmark::ClobberMemory();
+    ++k;
+  }
+  perCallCounters(state, call_us);
+}
+
+using cfmpc::bench::contactCounts;
+using cfmpc::bench::statistics;
+
+BENCHMARK(BM_ContactParticleFilterUpdate)->Apply(contactCounts);
+BENCHMARK(BM_MomentumObserverUpdate)->Apply(statistics);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--", 0) == 0) {
+      std::fprintf(stderr, "unknown flag %s\n", arg.c_str());
+      return 2;
+    }
+    g_urdf_path = arg;
+  }
+  if (g_urdf_path.empty()) g_urdf_path = cfmpc::bench::defaultUrdfPath();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,89 @@
+// ContactParticleFilter::update allocates nothing once the filter is built, counted by
+// tests/support/count_allocations over runs with 0, 1 and 2 tracked contacts, the runs that find a
+// contact, drop one, and refuse non-finite input.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <random>
+
+#include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/estimation/contact_particle_filter.hpp"
+#include "cfmpc/model/urdf.hpp"
+#include "support/count_allocations.hpp"
+
+namespace cfmpc {
+namespace {
+
+// Allocation counting needs malloc interposed, which a sanitizer build cannot do (tests/CMakeLists.txt).
+#ifndef CFMPC_TEST_NO_ALLOCATION_COUNTING
+TEST(CountAllocations, SeesHeapAllocations) {
+  test::CountAllocations counter;
+  auto v = std::make_unique<Eigen::VectorXd>(100);
+  EXPECT_GE(counter.count(), 2);  // the object and Eigen's storage
+}
+#endif
+
+// τ_ext of 10 N along the inward normal at sample `index` of `link`'s surface.
+Eigen::VectorXd normalContactTorque(const ContactParticleFilter& filter, const Data& data, int link, size_t index) {
+  const SurfacePoint& s = filter.surface(link).samples().at(index);
+  const Eigen::Vector3d force = -10.0 * (data.link_placement[static_cast<size_t>(link)].rotation * s.outward_normal);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, data.n);
+  pointJacobian(data, link, s.point, J);
+  return J.transpose() * force;
+}
+
+TEST(ContactParticleFilterAllocation, UpdateAllocatesNothing) {
+#ifdef CFMPC_TEST_NO_ALLOCATION_COUNTING
+  GTEST_SKIP() << "allocations cannot be counted in this build (see tests/CMakeLists.txt)";
+#else
+  const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
+  Data data(model);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.2).finished();
+  forwardKinematics(model, data, q);
+  for (const double mu : {0.0, 0.3}) {  // 1 and 4 columns per contact
+    ContactParticleFilterSettings settings;
+    settings.friction_coefficient = mu;
+    settings.residual_noise = 1e-3;
+    ContactParticleFilter filter(model, settings);
+    // Every input made before counting: noise only (0 contacts), one contact on link 7, the same
+    // plus one on link 4 (the filter then tracks 2 contacts, see test_contact_particle_filter's
+    // (c)), then noise again (contacts dropped), and a non-finite sample.
+    const int runs = 150;
+    const Eigen::VectorXd one = normalContactTorque(filter, data, 7, 0);
+    const Eigen::VectorXd two = one + normalContactTorque(filter, data, 4, 137);
+    std::mt19937_64 random(3);
+    std::normal_distribution<double> noise(0.0, 1e-3);
+    Eigen::MatrixXd inputs(7, 4 * runs);
+    for (int k = 0; k < 4 * runs; ++k) {
+      const int phase = k / runs;
+      inputs.col(k) = phase == 1 ? one : phase == 2 ? two : Eigen::VectorXd::Zero(7);
+      for (int j = 0; j < 7; ++j) inputs(j, k) += noise(random);
+    }
+    Eigen::VectorXd bad = one;
+    bad(2) = std::numeric_limits<double>::quiet_NaN();
+    int seen[3] = {0, 0, 0};
+    long allocations = 0;
+    {
+      test::CountAllocations counter;
+      for (int k = 0; k < 4 * runs; ++k) {
+        if (k == runs + runs / 2) filter.update(q, bad, 1e-3);
+        filter.update(q, inputs.col(k), 1e-3);
+        ++seen[std::min<size_t>(filter.contacts().size(), 2)];
+      }
+      allocations = counter.count();
+    }
+    EXPECT_EQ(allocations, 0) << "mu = " << mu;
+    // The counted runs did track 0, 1 and 2 contacts (else the count would not cover them).
+    EXPECT_GT(seen[0], runs / 2) << "mu = " << mu;
+    EXPECT_GT(seen[1], runs / 2) << "mu = " << mu;
+    EXPECT_GT(seen[2], runs / 2) << "mu = " << mu;
+  }
+#endif
+}
+
+}  // namespace
+}  // namespace cfmpc
