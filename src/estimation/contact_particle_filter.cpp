@@ -242,7 +242,6 @@ void ContactParticleFilter::resample(Track& t) {
 
 void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed) {
-  sigma_.setConstant(settings_.residual_noise);
   update(q, external_torque, elapsed, sigma_);
 }
 
@@ -374,8 +373,7 @@ void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
       }
       startTrack(slot, exploration_[static_cast<size_t>(best_particle)].link,
                  exploration_surface_[static_cast<size_t>(best_particle)]);
-      count = gatherOthers(-1);
-      cost = fit(others_.data(), count);
+      count = activeCount();
     }
   }
 

@@ -442,10 +442,12 @@ bool MujocoPlant::State::stateIsFinite() const {
   return true;
 }
 
+// The state reached, through the feedback channel with the joint torque of the period, into result.
 void MujocoPlant::State::publish() {
   result.time = d->time;
   readJointPositions(result.q);
   for (int i = 0; i < model.nv(); ++i) result.v(i) = d->qvel[dof_address[static_cast<size_t>(i)]];
+  channel.update(d->time, result.contacts, JointSensing{result.q, result.v, report.joint_torque});
   result.feedback = channel.feedback();
   result.report = &report;
 }
@@ -586,10 +588,7 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
   s.report.status = PlantStatus::Ok;
   s.report.applied_torque.setZero();
   s.report.joint_torque.setZero();
-  s.readJointPositions(s.joint_q);
-  for (int i = 0; i < n; ++i) s.result.v(i) = v(i);
   s.channel.reset(time);
-  s.channel.update(time, s.result.contacts, JointSensing{s.joint_q, s.result.v, s.report.joint_torque});
   s.report.torque_clamped.setConstant(false);
   s.report.beyond_limit.setConstant(false);
   s.report.any_torque_clamped = s.report.any_beyond_limit = false;
@@ -644,9 +643,6 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
   // need a forward pass.
   mj_forward(m, d);
   s.readContacts();
-  s.readJointPositions(s.joint_q);
-  for (int i = 0; i < n; ++i) s.result.v(i) = d->qvel[s.dof_address[static_cast<size_t>(i)]];
-  s.channel.update(d->time, s.result.contacts, JointSensing{s.joint_q, s.result.v, s.report.joint_torque});
   s.publish();
   return s.result;
 }

@@ -345,7 +345,8 @@ ContactEstimatorPerformance readEstimator(const Field& f, ContactEstimatorPerfor
   return performance;
 }
 
-void readProprioceptive(const Field& f, int n, ProprioceptiveFeedbackSettings& p) {
+// `control_period` [s]: the plant's, at which the observer samples.
+void readProprioceptive(const Field& f, int n, double control_period, ProprioceptiveFeedbackSettings& p) {
   f.expectMap({"observer_gain", "rate", "latency", "position_noise", "velocity_noise", "torque_noise", "max_contacts",
                "particles_per_contact", "exploration_particles_per_link", "friction_coefficient", "residual_floor",
                "detection_threshold", "new_contact_gain", "removal_gain", "force_prior", "distal_link_penalty", "link_penalty", "memory",
@@ -353,10 +354,9 @@ void readProprioceptive(const Field& f, int n, ProprioceptiveFeedbackSettings& p
   ContactParticleFilterSettings& l = p.localizer;
   if (f.has("observer_gain")) {
     p.observer.gain = f["observer_gain"].positive(" 1/s");
-    // The observer samples once per control period (the plant's, 1 ms here): K_O Δ < 1 keeps the
-    // discrete residual monotone (estimation/momentum_observer.hpp).
-    if (p.observer.gain * RigidBodyPlantSettings{}.control_period >= 1.0)
-      f["observer_gain"].fail("a gain < " + std::to_string(std::lround(1.0 / RigidBodyPlantSettings{}.control_period)) +
+    // K_O Δ < 1 keeps the discrete residual monotone (estimation/momentum_observer.hpp).
+    if (p.observer.gain * control_period >= 1.0)
+      f["observer_gain"].fail("a gain < " + std::to_string(std::lround(1.0 / control_period)) +
                               " 1/s (gain × control period < 1)");
   }
   if (f.has("rate")) p.rate = f["rate"].positive(" Hz");
@@ -679,7 +679,7 @@ Scenario convert(const Field& root, const std::string& file) {
                                                {"proprioceptive", FeedbackMode::Proprioceptive}});
     if (f.has("single_contact")) c.single_contact = readEstimator(f["single_contact"], c.single_contact);
     if (f.has("multiple_contacts")) c.multiple_contacts = readEstimator(f["multiple_contacts"], c.multiple_contacts);
-    if (f.has("proprioceptive")) readProprioceptive(f["proprioceptive"], n, c.proprioceptive);
+    if (f.has("proprioceptive")) readProprioceptive(f["proprioceptive"], n, s.simulator.plant.control_period, c.proprioceptive);
     if (f.has("seed")) {
       const int seed = f["seed"].integer("an integer >= 0");
       if (seed < 0) f["seed"].fail("an integer >= 0");

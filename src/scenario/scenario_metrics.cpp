@@ -20,10 +20,7 @@ ScenarioMetrics::ScenarioMetrics(const Scenario& scenario, const Model& model, l
   running_.contact_feedback = scenario.controller.use_contact_feedback;
   running_.update_mode = toString(scenario.update_mode);
   running_.plant = toString(scenario.plant_engine);
-  const FeedbackMode mode = scenario.simulator.feedback.mode;
-  running_.feedback_mode = mode == FeedbackMode::GroundTruth ? "ground_truth"
-                           : mode == FeedbackMode::Estimator ? "estimator"
-                                                             : "proprioceptive";
+  running_.feedback_mode = toString(scenario.simulator.feedback.mode);
   for (int k : scenario.body_links) body_[static_cast<size_t>(k)] = true;
   solve_times_.reserve(static_cast<size_t>(std::max(0L, periods)));
 }

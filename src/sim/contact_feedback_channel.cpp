@@ -2,8 +2,6 @@
 
 #include "cfmpc/sim/contact_feedback_channel.hpp"
 
-#include "cfmpc/dynamics/crba.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -60,9 +58,7 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     sensed_q_ = Eigen::VectorXd::Zero(model->nq());
     sensed_v_ = Eigen::VectorXd::Zero(model->nv());
     sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
-    inertia_data_ = std::make_unique<Data>(*model);
     residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
-    model_ = std::make_unique<Model>(*model);
   }
   const auto slots = [&](Sample& s) { s.contacts.assign(static_cast<size_t>(n), ContactFeedback{}); };
   slots(truth_);
@@ -99,12 +95,13 @@ void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
   if (!sensing_) return;
   // σ of the residual per joint (see ProprioceptiveFeedbackSettings): velocity noise through K_O M
   // (a differenced white noise through the lag a = 1 − K_O Δ: variance 2/(1 + a) of the input's),
-  // torque noise through the lag, and the floor in quadrature.
+  // torque noise through the lag, and the floor in quadrature; M is the observer's at the latest
+  // sensed q, the one the localizer runs on.
   const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
   const double gain = observer_->settings().gain, step = gain * observer_->settings().sample_period;
-  crba(*model_, *inertia_data_, sensed_q_);
+  const Eigen::MatrixXd& inertia = observer_->inertia();
   for (Eigen::Index i = 0; i < residual_sigma_.size(); ++i) {
-    const double velocity = gain * p.velocity_noise * inertia_data_->M.row(i).norm();
+    const double velocity = gain * p.velocity_noise * inertia.row(i).norm();
     residual_sigma_(i) = std::sqrt(velocity * velocity * 2.0 / (2.0 - step) +
                                    p.torque_noise * p.torque_noise * step / (2.0 - step) +
                                    p.residual_floor * p.residual_floor);
@@ -115,29 +112,26 @@ void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
     if (sample.count < n_) sample.contacts[static_cast<size_t>(sample.count++)] = c;
 }
 
-void ContactFeedbackChannel::measure(double tick) {
-  if (settings_.mode == FeedbackMode::Proprioceptive) {
-    if (queue_size_ == queue_.size()) {  // as below
-      queue_head_ = (queue_head_ + 1) % queue_.size();
-      --queue_size_;
-    }
-    Sample& s = queue_[(queue_head_ + queue_size_++) % queue_.size()];
-    s.measured_at = tick;
-    s.deliver_at = std::max(tick + settings_.proprioceptive.latency, last_delivery_);
-    last_delivery_ = s.deliver_at;
-    estimate(s, tick);
-    next_run_ = tick + 1.0 / settings_.proprioceptive.rate;
-    return;
-  }
-  const ContactEstimatorPerformance& estimator = truth_.count >= 2 ? settings_.multiple_contacts : settings_.single_contact;
+ContactFeedbackChannel::Sample& ContactFeedbackChannel::enqueue(double tick, double latency) {
   if (queue_size_ == queue_.size()) {  // cannot happen with updates every update_period; drop the oldest
     queue_head_ = (queue_head_ + 1) % queue_.size();
     --queue_size_;
   }
   Sample& s = queue_[(queue_head_ + queue_size_++) % queue_.size()];
   s.measured_at = tick;
-  s.deliver_at = std::max(tick + estimator.latency, last_delivery_);
+  s.deliver_at = std::max(tick + latency, last_delivery_);
   last_delivery_ = s.deliver_at;
+  return s;
+}
+
+void ContactFeedbackChannel::measure(double tick) {
+  if (settings_.mode == FeedbackMode::Proprioceptive) {
+    estimate(enqueue(tick, settings_.proprioceptive.latency), tick);
+    next_run_ = tick + 1.0 / settings_.proprioceptive.rate;
+    return;
+  }
+  const ContactEstimatorPerformance& estimator = truth_.count >= 2 ? settings_.multiple_contacts : settings_.single_contact;
+  Sample& s = enqueue(tick, estimator.latency);
   s.count = truth_.count;
   const double point_sigma = estimator.point_rmse / std::sqrt(3.0), force_sigma = estimator.force_rmse / std::sqrt(3.0);
   for (int i = 0; i < truth_.count; ++i) {

@@ -1,13 +1,13 @@
 # The momentum observer of external joint torques, and the Cᵀ v it needs (dynamics/coriolis_transpose.hpp).
 cfmpc_add_test(test_estimation_momentum_observer test_momentum_observer.cpp)
 
-# Its update() allocates nothing, counted through tests/support/count_allocations.cpp (malloc
-# interposed); where that cannot work (sanitizers, see tests/CMakeLists.txt) the count is compiled out.
-cfmpc_add_counting_test(test_estimation_momentum_observer_allocation test_momentum_observer_allocation.cpp)
-
 # The contact localizer: its least-squares fits, the link surfaces its particles live on, and the
 # filter itself against exact and noisy external torques.
 cfmpc_add_test(test_estimation_nonnegative_least_squares test_nonnegative_least_squares.cpp)
 cfmpc_add_test(test_estimation_link_surface test_link_surface.cpp)
 cfmpc_add_test(test_estimation_contact_particle_filter test_contact_particle_filter.cpp)
-cfmpc_add_counting_test(test_estimation_contact_particle_filter_allocation test_contact_particle_filter_allocation.cpp)
+
+# The observer's and the filter's update() allocate nothing, counted through
+# tests/support/count_allocations.cpp (malloc interposed); where that cannot work (sanitizers, see
+# tests/CMakeLists.txt) the count is compiled out.
+cfmpc_add_counting_test(test_estimation_allocation test_estimation_allocation.cpp)

@@ -144,7 +144,8 @@ class ContactParticleFilter {
   std::vector<Candidate> exploration_; // exploration_particles_per_link * n
   std::vector<SurfacePoint> exploration_surface_;
   Eigen::VectorXd torque_;             // nv, b = τ̂_ext / σ
-  Eigen::VectorXd sigma_, inverse_sigma_;  // nv, σ per joint [N m] and 1/σ
+  Eigen::VectorXd sigma_;              // nv, settings().residual_noise on every joint [N m]
+  Eigen::VectorXd inverse_sigma_;      // nv, 1/σ of the current run
   Eigen::MatrixXd columns_;            // nv x (edges·max_contacts), A
   Eigen::MatrixXd gram_;               // AᵀA
   Eigen::VectorXd correlation_;        // Aᵀb

@@ -56,6 +56,7 @@ class MomentumObserver {
                                 const Eigen::Ref<const Eigen::VectorXd>& tau);
 
   const Eigen::VectorXd& residual() const { return residual_; }  // τ̂_ext [N m], nv
+  const Eigen::MatrixXd& inertia() const { return data_.M; }      // M(q) [kg m²], nv x nv, at the latest accepted sample
   bool ok() const { return ok_; }  // false if the last update was refused (non-finite input)
   const MomentumObserverSettings& settings() const { return settings_; }
   const Model& model() const { return model_; }

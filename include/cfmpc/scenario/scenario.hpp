@@ -111,4 +111,9 @@ inline const char* toString(UpdateMode mode) {
   return mode == UpdateMode::LockStep ? "lock_step" : "real_time";
 }
 
+// The names feedback.mode takes in a scenario file.
+inline const char* toString(FeedbackMode mode) {
+  return mode == FeedbackMode::GroundTruth ? "ground_truth" : mode == FeedbackMode::Estimator ? "estimator" : "proprioceptive";
+}
+
 }  // namespace cfmpc

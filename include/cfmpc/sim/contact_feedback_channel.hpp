@@ -34,7 +34,6 @@
 #include "cfmpc/estimation/contact_particle_filter.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/messages/contact_feedback.hpp"
-#include "cfmpc/model/data.hpp"
 #include "cfmpc/sim/plant.hpp"
 #include "cfmpc/span.hpp"
 
@@ -131,6 +130,7 @@ class ContactFeedbackChannel {
   };
 
   ContactFeedbackChannel(int n, const ContactFeedbackChannelSettings& settings, const Model* model);
+  Sample& enqueue(double tick, double latency);
   void measure(double tick);
   void estimate(Sample& sample, double tick);
   void advance(double time, Span<TrueContact> truth, const JointSensing* joints);
@@ -153,8 +153,6 @@ class ContactFeedbackChannel {
   std::unique_ptr<MomentumObserver> observer_;
   std::unique_ptr<ContactParticleFilter> localizer_;
   Eigen::VectorXd sensed_q_, sensed_v_, sensed_torque_;  // nq, nv, nv: the latest readings with noise
-  std::unique_ptr<Model> model_;                         // the nominal model, for M
-  std::unique_ptr<Data> inertia_data_;                   // for M at the sensed q
   Eigen::VectorXd residual_sigma_;                       // nv [N m], the residual's σ per joint
   bool sensing_ = false;                                 // the observer has started
   double last_estimate_ = 0.0;                           // [s], the localizer's previous run
