@@ -1,6 +1,7 @@
 // ContactParticleFilter (estimation/contact_particle_filter.hpp) on the KUKA LWR IV+: where it
-// finds a contact from exact and noisy external torques, what it can and cannot tell, two
-// contacts, no contact, bad settings and non-finite input.
+// finds a contact from exact and noisy external torques, what it can and cannot tell (among it the
+// obstacle scenario's push, and a push at the tool's rim), two contacts, no contact, bad settings
+// and non-finite input.
 //
 // What τ_ext = J(q, r)ᵀ f can tell (the tests state it rather than hide it): a point force on link
 // k loads joints 1..k only, so one sample holds k equations for 2 surface coordinates of the point
@@ -379,6 +380,115 @@ TEST(ContactParticleFilter, TwoSimultaneousContactsWithNoise) {
 // (d) No contact: τ_ext pure noise of σ = 0.3 N m (the default residual_noise) on each joint.
 // ‖τ‖²/σ² is χ² with 7 degrees of freedom, above the detection threshold 30 with probability
 // 9e-5, and a contact must then lower it by new_contact_gain = 30 more: false contacts are rare.
+// (e) The obstacle scenario's push (examples/scenarios/obstacle.yaml, at 8 s): the arm in the x–z
+// plane (joints 1, 3, 5, 7 at 0) and the box pushing link 3 in that plane, 15 N along the side's
+// inward normal. Joint 1's axis and joint 3's lie in the plane, so an in-plane force at an in-plane
+// point has no moment about them: of τ_ext only τ_2 is not zero. One number, and every in-plane push
+// on link 2 or 3 with the same moment about joint 2 makes it: the force's size is not in the
+// torques. Pushes along the side normal alone span 12–45 N here, so no estimator can hold the
+// obstacle's 15 N from these torques; which of them the filter names sets the figure README.md
+// reports for proprioceptive feedback.
+TEST(ContactParticleFilter, TheObstaclesPushOnThePlanarArmIsOneTorqueForManyForces) {
+  const Model& model = lwr();
+  Data data(model);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.0, -0.568, 0.0, 1.109, 0.0, -0.021, 0.0).finished();
+  forwardKinematics(model, data, q);
+  ContactParticleFilter filter(model, exactSettings(0.3));
+  // The point of link `link`'s surface nearest a world point of the plane y = 0, and the unit inward
+  // normal there (world).
+  auto surfacePointNear = [&](int link, const Eigen::Vector3d& world, Eigen::Vector3d& point_in_link, Eigen::Vector3d& inward) {
+    const SurfacePoint s = filter.surface(link).project(toLink(data, link, world));
+    point_in_link = s.point;
+    inward = -(data.link_placement[static_cast<size_t>(link)].rotation * s.outward_normal);
+  };
+  const Eigen::Vector3d box_edge(0.2263, 0.0, 0.5442);  // where the box meets link 3 in the scenario
+  Eigen::Vector3d truth_point, truth_normal;
+  surfacePointNear(3, box_edge, truth_point, truth_normal);
+  const Eigen::VectorXd tau = torqueOf(data, 3, truth_point, 15.0 * truth_normal);
+  ASSERT_GT(tau(1), 1.0);
+  for (int k = 0; k < 7; ++k)
+    if (k != 1) EXPECT_LE(std::abs(tau(k)), 1e-12) << "joint " << k + 1;
+
+  // The same τ from a push along the side normal elsewhere on link 3 (along its axis) or on link 2.
+  const Eigen::Vector3d axis = data.link_placement[3].rotation.col(2);
+  struct Alternative { int link; Eigen::Vector3d near; };
+  const std::vector<Alternative> alternatives = {
+      {3, box_edge - 0.10 * axis}, {3, box_edge + 0.05 * axis}, {3, box_edge + 0.10 * axis},
+      {2, data.link_placement[2].translation + Eigen::Vector3d(0.12, 0.0, 0.05)},
+      {2, data.link_placement[2].translation + Eigen::Vector3d(0.12, 0.0, 0.10)}};
+  double least = std::numeric_limits<double>::infinity(), most = 0.0;
+  for (const Alternative& a : alternatives) {
+    Eigen::Vector3d point, normal;
+    surfacePointNear(a.link, a.near, point, normal);
+    const double size = tau(1) / torqueOf(data, a.link, point, normal)(1);
+    ASSERT_GT(size, 0.0) << "a push into link " << a.link;
+    const Eigen::VectorXd other = torqueOf(data, a.link, point, size * normal);
+    EXPECT_LE((other - tau).norm(), 1e-12) << "link " << a.link << ", " << size << " N";
+    least = std::min(least, size);
+    most = std::max(most, size);
+  }
+  EXPECT_LT(least, 13.0);
+  EXPECT_GT(most, 30.0);
+  std::printf("[ obstacle ] 15 N on link 3 makes the torques of %.1f to %.1f N pushes on links 2 and 3\n", least, most);
+
+  // The filter names one of them: it explains τ, at whatever size.
+  for (int run = 0; run < 300; ++run) filter.update(q, tau, kElapsed);
+  const auto contacts = filter.contacts();
+  ASSERT_EQ(contacts.size(), 1u);
+  EXPECT_LE(unexplained(data, contacts, tau).norm(), 1e-2);
+  std::printf("[ obstacle ] the filter names link %d, %.1f N\n", contacts[0].link, contacts[0].force.norm());
+}
+
+// (f) The hybrid scenario's constant pose (examples/scenarios/hybrid.yaml, at 36 s) on the built-in
+// plant: the flange, a little tilted, presses the wall with its rim (link 7's cylinder, radius
+// 0.04 m), 19.8 N along the tool's axis. With the channel's residual noise (σ per joint as it
+// computes them, correlated over 10 ms like the observer's) the filter's point is pulled inside the
+// rim: every point beyond it is off the surface, so the noise's spread is cut on one side. 5 mm
+// inside the rim the same noise leaves the point unbiased. The hybrid's constant-pose force error
+// (0.2 N on the built-in plant) comes from this offset (docs/notes/proprioceptive-feedback.md).
+TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedInsideIt) {
+  const Model& model = lwr();
+  Data data(model);
+  const Eigen::VectorXd q =
+      (Eigen::VectorXd(7) << -0.0076, -0.3735, 0.0091, 1.5016, -0.0026, 0.2801, 0.0158).finished();
+  forwardKinematics(model, data, q);
+  const Eigen::VectorXd sigma = (Eigen::VectorXd(7) << 0.23, 0.20, 0.05, 0.08, 0.02, 0.02, 0.012).finished();
+  const Eigen::VectorXd weights = (sigma.array().square() + 0.1 * 0.1).sqrt();  // the channel's 0.1 N m floor
+  const Eigen::Vector3d force(-19.8, 0.0, 0.0);
+  auto meanRadialError = [&](double radius) {
+    const Eigen::Vector3d rim_point(-0.0399, -0.0020, 0.078);  // link 7's frame: on the face, at the rim
+    const Eigen::Vector3d point = rim_point * (radius / 0.04) + Eigen::Vector3d(0.0, 0.0, 0.078 * (1.0 - radius / 0.04));
+    const Eigen::Vector3d radial = Eigen::Vector3d(point.x(), point.y(), 0.0).normalized();
+    const Eigen::VectorXd tau = torqueOf(data, 7, point, force);
+    ContactParticleFilterSettings settings;
+    settings.link_penalty = Eigen::VectorXd::Constant(7, 10.0);  // as hybrid.yaml: the tool's contact
+    settings.link_penalty(6) = 0.0;
+    ContactParticleFilter filter(model, settings);
+    std::mt19937 random(3);
+    std::normal_distribution<double> normal;
+    Eigen::VectorXd noise = Eigen::VectorXd::Zero(7);
+    double sum = 0.0;
+    int count = 0;
+    for (int run = 0; run < 4000; ++run) {
+      for (int k = 0; k < 7; ++k) noise(k) = 0.9 * noise(k) + std::sqrt(1.0 - 0.81) * sigma(k) * normal(random);
+      filter.update(q, tau + noise, kElapsed, weights);
+      if (run < 500) continue;
+      for (const ContactFeedback& c : filter.contacts())
+        if (c.link == 7) {
+          sum += (toLink(data, 7, c.point) - point).dot(radial);
+          ++count;
+        }
+    }
+    EXPECT_GT(count, 3000) << "the tool's contact, radius " << radius;
+    return sum / std::max(count, 1);
+  };
+  const double at_rim = meanRadialError(0.04), inside = meanRadialError(0.035);
+  std::printf("[ rim ] mean radial error of the point: %.2f mm at the rim, %.2f mm 5 mm inside it\n", 1e3 * at_rim,
+              1e3 * inside);
+  EXPECT_LT(at_rim, -0.5e-3);
+  EXPECT_LT(std::abs(inside), 0.3e-3);
+}
+
 TEST(ContactParticleFilter, NoContactIsReportedFromNoise) {
   const Model& model = lwr();
   const Eigen::VectorXd q = genericQ();
