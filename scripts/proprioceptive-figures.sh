@@ -2,7 +2,7 @@
 # Contact feedback from the joint torques alone (README.md, "Feedback from the joint torques"): both
 # scenario files at full length with feedback.mode: proprioceptive, on the built-in plant (three
 # seeds of the sensor noise and the filter) and, where cfmpc_scenario has it, on MuJoCo (as shipped,
-# μ = 1; the hybrid also frictionless), beside the same runs with the MCP-EP-like channel
+# μ = 1; with the LWR's model errors; the hybrid also frictionless), beside the same runs with the MCP-EP-like channel
 # (feedback.mode: estimator) for the estimation-accuracy table.
 #
 #   scripts/proprioceptive-figures.sh [BUILD_DIR] [OUT_DIR]   # defaults: build, out/proprioceptive-figures
@@ -15,6 +15,8 @@ out=${2:-out/proprioceptive-figures}
 mkdir -p "$out"
 proprioceptive=(--set feedback.mode=proprioceptive)
 frictionless=(--set world.obstacles.0.material.friction_coefficient=0 --set world.hands.0.material.friction_coefficient=0)
+# The LWR's model errors, as scripts/mujoco-figures.sh applies them.
+errors=(--set plant.joint_damping=0.5 --set plant.armature=0.05 --set plant.friction_loss=0.5 --set plant.mass_scale=1.05)
 
 run() {  # variant scenario flags...
   local variant=$1 scenario=$2
@@ -37,6 +39,9 @@ for scenario in obstacle hybrid; do
   if [ "$mujoco" = 1 ]; then
     run mujoco_estimator "$scenario" --plant mujoco &
     run mujoco_proprioceptive "$scenario" --plant mujoco "${proprioceptive[@]}"
+    wait
+    run mujoco_lwr_errors_estimator "$scenario" --plant mujoco "${errors[@]}" &
+    run mujoco_lwr_errors_proprioceptive "$scenario" --plant mujoco "${errors[@]}" "${proprioceptive[@]}"
     wait
     if [ "$scenario" = hybrid ]; then
       run mujoco_frictionless_estimator "$scenario" --plant mujoco "${frictionless[@]}" &

@@ -25,6 +25,8 @@ variants = [
     ("mujoco_proprioceptive", "MuJoCo μ = 1, proprioceptive"),
     ("mujoco_frictionless_estimator", "MuJoCo frictionless, estimator"),
     ("mujoco_frictionless_proprioceptive", "MuJoCo frictionless, proprioceptive"),
+    ("mujoco_lwr_errors_estimator", "MuJoCo μ = 1, the LWR's errors, estimator"),
+    ("mujoco_lwr_errors_proprioceptive", "MuJoCo μ = 1, the LWR's errors, proprioceptive"),
 ]
 
 lines = ["| run | obstacle: max body force (≤ 15 N) | hybrid circle: pos / force RMSE | circle + hand: pos / force RMSE, hand (≤ 15 N) | constant pose: pos / force RMSE |",

@@ -350,7 +350,7 @@ void readProprioceptive(const Field& f, int n, double control_period, Propriocep
   f.expectMap({"observer_gain", "rate", "latency", "position_noise", "velocity_noise", "torque_noise", "max_contacts",
                "particles_per_contact", "exploration_particles_per_link", "friction_coefficient", "residual_floor",
                "detection_threshold", "new_contact_gain", "removal_gain", "force_prior", "distal_link_penalty", "link_penalty", "memory",
-               "settle_time"});
+               "settle_time", "tare_time"});
   ContactParticleFilterSettings& l = p.localizer;
   if (f.has("observer_gain")) {
     p.observer.gain = f["observer_gain"].positive(" 1/s");
@@ -358,6 +358,13 @@ void readProprioceptive(const Field& f, int n, double control_period, Propriocep
     if (p.observer.gain * control_period >= 1.0)
       f["observer_gain"].fail("a gain < " + std::to_string(std::lround(1.0 / control_period)) +
                               " 1/s (gain × control period < 1)");
+  }
+  if (f.has("tare_time")) {
+    p.tare_time = f["tare_time"].nonNegative(" s");
+    // The tare averages the residual once the observer has settled, 5/K_O (sim/contact_feedback_channel.hpp).
+    const double shortest = 5.0 / p.observer.gain + control_period;
+    if (p.tare_time != 0.0 && p.tare_time < shortest)
+      f["tare_time"].fail("0 (no tare) or >= 5/observer_gain + one control period = " + std::to_string(shortest) + " s");
   }
   if (f.has("rate")) p.rate = f["rate"].positive(" Hz");
   p.latency = f.has("latency") ? f["latency"].nonNegative(" s") : 1.0 / p.rate;

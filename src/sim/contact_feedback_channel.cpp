@@ -9,6 +9,13 @@
 
 namespace cfmpc {
 
+namespace {
+
+// [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages after it.
+double tareSettleTime(const ProprioceptiveFeedbackSettings& p) { return 5.0 / p.observer.gain; }
+
+}  // namespace
+
 ContactFeedbackChannel::ContactFeedbackChannel(const Model& model, const ContactFeedbackChannelSettings& settings)
     : ContactFeedbackChannel(model.numLinks() - 1, settings, &model) {}
 
@@ -54,11 +61,16 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     MomentumObserverSettings observer = p.observer;
     observer.sample_period = settings_.update_period;
     observer_ = std::make_unique<MomentumObserver>(*model, observer);
+    // The observer, which has checked its gain, settles in 5/K_O; a tare must average a reading after that.
+    const double shortest = tareSettleTime(p) + settings_.update_period;
+    if (!(std::isfinite(p.tare_time) && (p.tare_time == 0.0 || p.tare_time >= shortest)))
+      fail("tare_time", p.tare_time, ("0 or >= 5/observer.gain + one update period = " + std::to_string(shortest) + " s").c_str());
     localizer_ = std::make_unique<ContactParticleFilter>(*model, p.localizer);
     sensed_q_ = Eigen::VectorXd::Zero(model->nq());
     sensed_v_ = Eigen::VectorXd::Zero(model->nv());
     sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
     residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
+    tare_ = tare_sum_ = corrected_ = Eigen::VectorXd::Zero(model->nv());
   }
   const auto slots = [&](Sample& s) { s.contacts.assign(static_cast<size_t>(n), ContactFeedback{}); };
   slots(truth_);
@@ -92,7 +104,10 @@ void ContactFeedbackChannel::reset(double time) {
 
 void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
   sample.count = 0;
-  if (!sensing_) return;
+  if (!sensing_ || !tared_) {
+    last_estimate_ = tick;
+    return;
+  }
   // σ of the residual per joint (see ProprioceptiveFeedbackSettings): velocity noise through K_O M
   // (a differenced white noise through the lag a = 1 − K_O Δ: variance 2/(1 + a) of the input's),
   // torque noise through the lag, and the floor in quadrature; M is the observer's at the latest
@@ -106,7 +121,8 @@ void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
                                    p.torque_noise * p.torque_noise * step / (2.0 - step) +
                                    p.residual_floor * p.residual_floor);
   }
-  localizer_->update(sensed_q_, observer_->residual(), tick - last_estimate_, residual_sigma_);
+  corrected_ = observer_->residual() - tare_;
+  localizer_->update(sensed_q_, corrected_, tick - last_estimate_, residual_sigma_);
   last_estimate_ = tick;
   for (const ContactFeedback& c : localizer_->contacts())
     if (sample.count < n_) sample.contacts[static_cast<size_t>(sample.count++)] = c;
@@ -180,7 +196,7 @@ void ContactFeedbackChannel::advance(double time, Span<TrueContact> truth, const
     deliver(truth_);
     return;
   }
-  if (proprioceptive && joints != nullptr) sense(*joints);
+  if (proprioceptive && joints != nullptr) sense(time, *joints);
   while (next_run_ <= time + tolerance) measure(next_run_);
   while (queue_size_ > 0 && queue_[queue_head_].deliver_at <= time + tolerance) {
     deliver(queue_[queue_head_]);
@@ -189,7 +205,7 @@ void ContactFeedbackChannel::advance(double time, Span<TrueContact> truth, const
   }
 }
 
-void ContactFeedbackChannel::sense(const JointSensing& joints) {
+void ContactFeedbackChannel::sense(double time, const JointSensing& joints) {
   const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
   for (Eigen::Index i = 0; i < sensed_q_.size(); ++i) sensed_q_(i) = joints.q(i) + p.position_noise * normal_(random_);
   for (Eigen::Index i = 0; i < sensed_v_.size(); ++i) {
@@ -202,6 +218,21 @@ void ContactFeedbackChannel::sense(const JointSensing& joints) {
   } else {
     observer_->reset(sensed_q_, sensed_v_);  // sizes and values checked: it cannot throw here
     sensing_ = true;
+    sensing_since_ = time;
+    tare_.setZero();
+    tare_sum_.setZero();
+    tare_samples_ = 0;
+    tared_ = p.tare_time == 0.0;
+  }
+  if (tared_) return;
+  const double since = time - sensing_since_, tolerance = 1e-9 * std::max(1.0, std::abs(time));
+  if (since >= tareSettleTime(p) - tolerance) {
+    tare_sum_ += observer_->residual();
+    ++tare_samples_;
+  }
+  if (since >= p.tare_time - tolerance && tare_samples_ > 0) {
+    tare_ = tare_sum_ / static_cast<double>(tare_samples_);
+    tared_ = true;
   }
 }
 

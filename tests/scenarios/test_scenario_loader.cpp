@@ -230,7 +230,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "feedback.proprioceptive.removal_gain", "expected removal_gain <= new_contact_gain"},
         ErrorCase{"link_penalty_of_wrong_size", "metrics:",
                   "feedback: {mode: proprioceptive, proprioceptive: {link_penalty: [1, 2]}}\nmetrics:",
-                  "feedback.proprioceptive.link_penalty", "expected a list of 7 finite numbers"}),
+                  "feedback.proprioceptive.link_penalty", "expected a list of 7 finite numbers"},
+        ErrorCase{"tare_time_too_short", "metrics:",
+                  "feedback: {mode: proprioceptive, proprioceptive: {tare_time: 0.02}}\nmetrics:",
+                  "feedback.proprioceptive.tare_time", "expected 0 (no tare) or >= 5/observer_gain"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
 TEST(ScenarioLoader, OverrideErrorsNameTheKey) {

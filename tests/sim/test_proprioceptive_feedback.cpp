@@ -18,6 +18,7 @@
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/contact_feedback_channel.hpp"
+#include "cfmpc/sim/model_errors.hpp"
 #include "cfmpc/sim/rigid_body_plant.hpp"
 #include "cfmpc/sim/simulator.hpp"
 
@@ -57,6 +58,9 @@ TEST(ProprioceptiveFeedback, BadSettingsThrowNamingTheSetting) {
       {"proprioceptive.residual_floor", [](ProprioceptiveFeedbackSettings& p) {
          p.position_noise = p.velocity_noise = p.torque_noise = p.residual_floor = 0.0;
        }},
+      {"proprioceptive.tare_time", [](ProprioceptiveFeedbackSettings& p) { p.tare_time = -0.1; }},
+      {"proprioceptive.tare_time", [](ProprioceptiveFeedbackSettings& p) { p.tare_time = 0.04; }},  // < 5/K_O + 1 ms
+      {"proprioceptive.tare_time", [](ProprioceptiveFeedbackSettings& p) { p.tare_time = std::nan(""); }},
   };
   for (const Case& c : cases) {
     ContactFeedbackChannelSettings s = proprioceptive();
@@ -231,6 +235,65 @@ TEST(ProprioceptiveFeedback, WithoutContactTheResidualIsNoiseAndNothingIsReporte
   EXPECT_EQ(sim.feedbackChannel().localizer()->contacts().size(), 0u);
 }
 
+// The tare. The arm is held at kPose, and its masses are 5 % above the model's (the LWR's error
+// in scripts/mujoco-figures.sh). Its joint torque sensors read the true g(q), so the observer's
+// residual settles at g(q) − g_true(q) = −0.05 g(q), 1.1 N m on joint 2, for the whole run.
+// - Without a tare that residual is reported as a contact.
+// - With the default tare (0.3 s) nothing is reported.
+// - A 10 N push on link 7 from 1 s on is then found at its point and force, as without a model error.
+// The sensors are noise-free here (the floor alone is the σ), so that what is left is the tare's
+// own work.
+TEST(ProprioceptiveFeedback, TheTareTakesOutTheModelsErrorAtRest) {
+  const Model model = loadUrdf(kLwr);
+  ModelErrors errors;
+  errors.mass_scale = 1.05;
+  const Model heavier = withMassErrors(model, errors);
+  Data data(model), true_data(heavier);
+  forwardKinematics(model, data, kPose);
+  const Eigen::VectorXd at_rest = gravityTorque(heavier, true_data, kPose);
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  // The push: 10 N along link 7's inward normal at a point of its side, from the filter's surface.
+  ContactParticleFilter surfaces(model);
+  const SurfacePoint& side = surfaces.surface(7).samples()[137];
+  const Eigen::Vector3d point = pointPosition(data, 7, side.point);
+  const Eigen::Vector3d force = -10.0 * (data.link_placement[7].rotation * side.outward_normal);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, 7);
+  pointJacobian(data, 7, side.point, J);
+  const Eigen::VectorXd pushed = at_rest - J.transpose() * force;  // the drives hold the push too
+
+  auto run = [&](double tare_time, int& periods_with_feedback_before_push, ContactFeedback& last) {
+    ContactFeedbackChannelSettings s = proprioceptive();
+    s.proprioceptive.position_noise = s.proprioceptive.velocity_noise = s.proprioceptive.torque_noise = 0.0;
+    s.proprioceptive.tare_time = tare_time;
+    ContactFeedbackChannel channel(model, s);
+    periods_with_feedback_before_push = 0;
+    last = ContactFeedback{};
+    for (int i = 0; i <= 2000; ++i) {
+      const bool push = i >= 1000;
+      channel.update(1e-3 * i, Span<TrueContact>(), JointSensing{kPose, v, push ? pushed : at_rest});
+      if (!push && !channel.feedback().empty()) ++periods_with_feedback_before_push;
+      if (push && channel.feedback().size() == 1) last = channel.feedback()[0];
+    }
+    return channel.tare();
+  };
+  int before = 0;
+  ContactFeedback found;
+  run(0.0, before, found);
+  EXPECT_GT(before, 900) << "without a tare the model's error is a contact";
+
+  const Eigen::VectorXd tare = run(0.3, before, found);
+  // The residual's discrete step response is (1 − (1 − K_O Δ)^k) of its final value at reading k
+  // (estimation/momentum_observer.hpp); the tare averages readings 50..300 (5/K_O to 0.3 s).
+  const double a = 1.0 - 100.0 * 1e-3;
+  double response = 0.0;
+  for (int k = 50; k <= 300; ++k) response += (1.0 - std::pow(a, k)) / 251.0;
+  EXPECT_LE((tare + 0.05 * response * gravityTorque(model, data, kPose)).norm(), 1e-9) << "the tare is the residual at rest";
+  EXPECT_EQ(before, 0);
+  EXPECT_EQ(found.link, 7);
+  EXPECT_LE((found.point - point).norm(), 1e-3);
+  EXPECT_LE((found.force - force).norm(), 0.1);
+}
+
 // A hand (r = 2 cm, 1e3 N/m) presses link 7's cylinder (r = 4 cm, 3 cm long, centred 6.3 cm up the
 // link) from the side at its mid-height, 1.5 cm deep where the link was; the arm is held by gravity
 // compensation and a stiff joint PD (ω = 60 rad/s) about kPose. A force normal to link 7's side
@@ -253,9 +316,13 @@ Simulator pushingSimulator(const Model& model, std::uint64_t seed, double& hold_
   ContactMaterial material;
   material.stiffness = 1e3;
   material.damping = 10.0;
-  hold_start = 0.15;
+  // The hand comes in after the channel's tare (0.3 s), in which the arm must be free.
+  const double arrival = 0.4;
+  hold_start = arrival + 0.15;
   const HumanHand hand(model, 7, radius, material,
-                       {{0.0, center + (touching + 0.02) * side}, {hold_start, center + (touching - 0.015) * side}});
+                       {{0.0, center + (touching + 0.02) * side},
+                        {arrival, center + (touching + 0.02) * side},
+                        {hold_start, center + (touching - 0.015) * side}});
   SimulatorSettings settings;
   settings.feedback = proprioceptive();
   settings.feedback.seed = seed;
@@ -294,7 +361,7 @@ TEST(ProprioceptiveFeedback, FindsASteadyPushOnLinkSevenAndItsForce) {
   const Eigen::MatrixXd M = crba(model, data, kPose);
   double worst_force_error = 0.0, sum_force_error = 0.0, worst_point_error = 0.0, force_sum = 0.0;
   int checked = 0, wrong_link = 0, missing = 0;
-  const int steps = 800;  // the hold starts at 0.15 s; checked from 0.3 s past it
+  const int steps = 1200;  // the hold starts at 0.55 s; checked from 0.3 s past it
   for (int i = 0; i < steps; ++i) {
     const Eigen::VectorXd command = gravityTorque(model, data, sim.last().q) + 3600.0 * M * (kPose - sim.last().q) -
                                     120.0 * M * sim.last().v;
@@ -332,12 +399,12 @@ TEST(ProprioceptiveFeedback, FindsASteadyPushOnLinkSevenAndItsForce) {
   EXPECT_LT(mean_force, 20.0);
   EXPECT_EQ(missing, 0);
   EXPECT_EQ(wrong_link, 0);
-  // The force's tolerance, measured (worst 1.13 N, mean 0.39 N of 12.3 N at seed 3; over seeds 1–9
-  // worst 1.07–1.31 N, mean 0.38–0.41 N) and sized from
+  // The force's tolerance, measured (worst 1.36 N, mean 0.41 N of 12.3 N at seed 3; before the tare,
+  // over seeds 1–9, worst 1.07–1.31 N, mean 0.38–0.41 N) and sized from
   // the noise: the residual's σ on the wrist joints, which alone set the force's magnitude along
   // link 7's short lever (≈ 0.1 m from joint 6), is ≈ 0.12 N m with the floor, ≈ 1.2 N of force per
   // joint equation; the observer's lag averages ≈ 1/(K_O Δ) = 10 periods and the filter's memory
-  // 20, so the error stays near σ, and 2 N (1.7 × the worst seen, 16 % of the force) holds it at
+  // 20, so the error stays near σ, and 2 N (1.5 × the worst seen, 16 % of the force) holds it at
   // that level. The mean must stay at the level of the averaged noise.
   EXPECT_LT(worst_force_error, 2.0);
   EXPECT_LT(sum_force_error / checked, 0.6);
@@ -348,8 +415,8 @@ TEST(ProprioceptiveFeedback, FindsASteadyPushOnLinkSevenAndItsForce) {
 
 TEST(ProprioceptiveFeedback, RepeatsItselfForASeed) {
   const Model model = loadUrdf(kLwr);
-  const PushRun a = runPush(model, 11, 500), b = runPush(model, 11, 500), c = runPush(model, 12, 500);
-  EXPECT_GT(a.feedback.size(), 100u);  // the push is found within the 500 periods
+  const PushRun a = runPush(model, 11, 900), b = runPush(model, 11, 900), c = runPush(model, 12, 900);
+  EXPECT_GT(a.feedback.size(), 100u);  // the push is found within the 900 periods
   EXPECT_EQ(a.feedback, b.feedback);
   EXPECT_EQ(a.residual, b.residual);
   EXPECT_EQ(a.states, b.states);

@@ -48,9 +48,12 @@ TEST(SimulatorAllocation, ProprioceptiveStepAllocatesNothing) {
   const Eigen::Vector3d link3 = data.link_placement[3].act(Eigen::Vector3d(0, 0, 0.1));
   ContactMaterial hand_material;
   hand_material.stiffness = 1e3;
-  // From the first period on, the hand is 2.5 cm inside link 3's cylinder (r = 0.065 m + 0.04 m):
-  // the filter has a contact to track throughout.
-  const HumanHand hand(model, 3, 0.04, hand_material, {{0.0, link3 + Eigen::Vector3d(0, 0.08, 0)}});
+  // After the channel's tare (0.3 s, which runs too), the hand comes 2.5 cm inside link 3's cylinder
+  // (r = 0.065 m + 0.04 m): the filter has a contact to track from 0.45 s on.
+  const HumanHand hand(model, 3, 0.04, hand_material,
+                       {{0.0, link3 + Eigen::Vector3d(0, 0.2, 0)},
+                        {0.35, link3 + Eigen::Vector3d(0, 0.2, 0)},
+                        {0.45, link3 + Eigen::Vector3d(0, 0.08, 0)}});
   SimulatorSettings settings;
   settings.feedback.mode = FeedbackMode::Proprioceptive;
   Simulator sim(model, test::obstaclesOfEveryKind(ContactMaterial{}), {hand}, settings);

@@ -14,8 +14,9 @@
 // Proprioceptive mode does not look at the true contacts: it is fed what the arm's own sensors read
 // each period (JointSensing: q, q̇ and the link-side joint torque, to which it adds the sensors'
 // noise), runs a momentum observer on them every period for τ̂_ext (estimation/momentum_observer.hpp)
-// and, at its own rate, the contact particle filter (estimation/contact_particle_filter.hpp) on the
-// latest τ̂_ext and q; the filter's contacts are delivered after the latency, as above.
+// and, at its own rate once the tare is taken, the contact particle filter
+// (estimation/contact_particle_filter.hpp) on the latest τ̂_ext less the tare and q; the filter's
+// contacts are delivered after the latency, as above.
 //
 // Timing. The truth is known at each update(time) — once per control period. An estimator run
 // starting at t_k measures the truth of the latest update at or before t_k; the next run starts at
@@ -62,7 +63,7 @@ enum class FeedbackMode {
 // The localizer weighs each joint's residual by the σ the sensors' noise gives it through the
 // observer (the velocity noise enters as K_O M σ_v, the torque noise as σ_τ √(K_O Δ / (2 − K_O Δ)),
 // from M at the sensed q at each run), with residual_floor added in quadrature for what the model
-// does not know; localizer.residual_noise is not used.
+// does not know; localizer.residual_noise is not used. It runs on τ̂_ext less the tare (tare_time).
 struct ProprioceptiveFeedbackSettings {
   MomentumObserverSettings observer;        // its sample_period is the channel's update_period
   ContactParticleFilterSettings localizer;
@@ -72,6 +73,12 @@ struct ProprioceptiveFeedbackSettings {
   double velocity_noise = 1e-3;  // σ [rad/s]
   double torque_noise = 0.05;    // σ [N m]
   double residual_floor = 0.1;   // [N m], added in quadrature to each joint's residual σ
+  // [s] The tare: the arm is taken to be free of contact for this long after the first reading.
+  // The residual's mean over it, once the observer has settled (5/K_O), is what the model gets
+  // wrong at rest (Δg(q) of the masses it does not know, the torque sensors' offsets). It is
+  // subtracted from τ̂_ext from then on, as an F/T sensor is zeroed, and no contact is reported
+  // before the tare ends. 0: no tare.
+  double tare_time = 0.3;
 };
 
 // What the arm's joint sensors would read at one instant, without their noise (the plant's truth).
@@ -119,6 +126,10 @@ class ContactFeedbackChannel {
   const ContactFeedbackChannelSettings& settings() const { return settings_; }
   // Proprioceptive mode: τ̂_ext at the latest update [N m], and the localizer (else nullptr).
   const MomentumObserver* observer() const { return observer_.get(); }
+  // Proprioceptive mode: the tare subtracted from τ̂_ext [N m] (nv; zero before it is taken), and
+  // whether it has been taken.
+  const Eigen::VectorXd& tare() const { return tare_; }
+  bool tared() const { return tared_; }
   const ContactParticleFilter* localizer() const { return localizer_.get(); }
 
  private:
@@ -134,7 +145,7 @@ class ContactFeedbackChannel {
   void measure(double tick);
   void estimate(Sample& sample, double tick);
   void advance(double time, Span<TrueContact> truth, const JointSensing* joints);
-  void sense(const JointSensing& joints);
+  void sense(double time, const JointSensing& joints);
   void deliver(const Sample& sample);
 
   int n_;
@@ -155,6 +166,10 @@ class ContactFeedbackChannel {
   Eigen::VectorXd sensed_q_, sensed_v_, sensed_torque_;  // nq, nv, nv: the latest readings with noise
   Eigen::VectorXd residual_sigma_;                       // nv [N m], the residual's σ per joint
   bool sensing_ = false;                                 // the observer has started
+  double sensing_since_ = 0.0;                           // [s], its first reading
+  Eigen::VectorXd tare_, tare_sum_, corrected_;          // nv [N m]: the tare, its sum, τ̂_ext less the tare
+  int tare_samples_ = 0;
+  bool tared_ = false;
   double last_estimate_ = 0.0;                           // [s], the localizer's previous run
 };
 
