@@ -361,8 +361,7 @@ void readProprioceptive(const Field& f, int n, double control_period, Propriocep
   }
   if (f.has("tare_time")) {
     p.tare_time = f["tare_time"].nonNegative(" s");
-    // The tare averages the residual once the observer has settled, 5/K_O (sim/contact_feedback_channel.hpp).
-    const double shortest = 5.0 / p.observer.gain + control_period;
+    const double shortest = p.observerSettleTime() + control_period;
     if (p.tare_time != 0.0 && p.tare_time < shortest)
       f["tare_time"].fail("0 (no tare) or >= 5/observer_gain + one control period = " + std::to_string(shortest) + " s");
   }

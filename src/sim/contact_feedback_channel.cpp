@@ -9,13 +9,6 @@
 
 namespace cfmpc {
 
-namespace {
-
-// [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages after it.
-double tareSettleTime(const ProprioceptiveFeedbackSettings& p) { return 5.0 / p.observer.gain; }
-
-}  // namespace
-
 ContactFeedbackChannel::ContactFeedbackChannel(const Model& model, const ContactFeedbackChannelSettings& settings)
     : ContactFeedbackChannel(model.numLinks() - 1, settings, &model) {}
 
@@ -61,8 +54,8 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     MomentumObserverSettings observer = p.observer;
     observer.sample_period = settings_.update_period;
     observer_ = std::make_unique<MomentumObserver>(*model, observer);
-    // The observer, which has checked its gain, settles in 5/K_O; a tare must average a reading after that.
-    const double shortest = tareSettleTime(p) + settings_.update_period;
+    // After the observer, which has checked its gain.
+    const double shortest = p.observerSettleTime() + settings_.update_period;
     if (!(std::isfinite(p.tare_time) && (p.tare_time == 0.0 || p.tare_time >= shortest)))
       fail("tare_time", p.tare_time, ("0 or >= 5/observer.gain + one update period = " + std::to_string(shortest) + " s").c_str());
     localizer_ = std::make_unique<ContactParticleFilter>(*model, p.localizer);
@@ -226,7 +219,7 @@ void ContactFeedbackChannel::sense(double time, const JointSensing& joints) {
   }
   if (tared_) return;
   const double since = time - sensing_since_, tolerance = 1e-9 * std::max(1.0, std::abs(time));
-  if (since >= tareSettleTime(p) - tolerance) {
+  if (since >= p.observerSettleTime() - tolerance) {
     tare_sum_ += observer_->residual();
     ++tare_samples_;
   }

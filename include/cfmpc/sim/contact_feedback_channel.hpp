@@ -79,6 +79,10 @@ struct ProprioceptiveFeedbackSettings {
   // subtracted from τ̂_ext from then on, as an F/T sensor is zeroed, and no contact is reported
   // before the tare ends. 0: no tare.
   double tare_time = 0.3;
+
+  // [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages the
+  // readings after it, so a tare_time other than 0 must exceed it by one update period.
+  double observerSettleTime() const { return 5.0 / observer.gain; }
 };
 
 // What the arm's joint sensors would read at one instant, without their noise (the plant's truth).
