@@ -63,7 +63,7 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     sensed_v_ = Eigen::VectorXd::Zero(model->nv());
     sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
     residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
-    tare_ = tare_sum_ = corrected_ = Eigen::VectorXd::Zero(model->nv());
+    tare_ = corrected_ = Eigen::VectorXd::Zero(model->nv());
   }
   const auto slots = [&](Sample& s) { s.contacts.assign(static_cast<size_t>(n), ContactFeedback{}); };
   slots(truth_);
@@ -213,20 +213,14 @@ void ContactFeedbackChannel::sense(double time, const JointSensing& joints) {
     sensing_ = true;
     sensing_since_ = time;
     tare_.setZero();
-    tare_sum_.setZero();
     tare_samples_ = 0;
     tared_ = p.tare_time == 0.0;
   }
   if (tared_) return;
   const double since = time - sensing_since_, tolerance = 1e-9 * std::max(1.0, std::abs(time));
-  if (since >= p.observerSettleTime() - tolerance) {
-    tare_sum_ += observer_->residual();
-    ++tare_samples_;
-  }
-  if (since >= p.tare_time - tolerance && tare_samples_ > 0) {
-    tare_ = tare_sum_ / static_cast<double>(tare_samples_);
-    tared_ = true;
-  }
+  if (since >= p.observerSettleTime() - tolerance)  // the running mean of the settled residual
+    tare_ += (observer_->residual() - tare_) / static_cast<double>(++tare_samples_);
+  tared_ = since >= p.tare_time - tolerance && tare_samples_ > 0;
 }
 
 }  // namespace cfmpc

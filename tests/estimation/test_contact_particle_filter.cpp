@@ -456,9 +456,9 @@ TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedInsideIt) {
   const Eigen::VectorXd weights = (sigma.array().square() + 0.1 * 0.1).sqrt();  // the channel's 0.1 N m floor
   const Eigen::Vector3d force(-19.8, 0.0, 0.0);
   auto meanRadialError = [&](double radius) {
-    const Eigen::Vector3d rim_point(-0.0399, -0.0020, 0.078);  // link 7's frame: on the face, at the rim
-    const Eigen::Vector3d point = rim_point * (radius / 0.04) + Eigen::Vector3d(0.0, 0.0, 0.078 * (1.0 - radius / 0.04));
-    const Eigen::Vector3d radial = Eigen::Vector3d(point.x(), point.y(), 0.0).normalized();
+    // Link 7's frame: on the face (z = 0.078 m), `radius` from the axis toward the wall's contact.
+    const Eigen::Vector3d radial = Eigen::Vector3d(-0.0399, -0.0020, 0.0).normalized();
+    const Eigen::Vector3d point = radius * radial + Eigen::Vector3d(0.0, 0.0, 0.078);
     const Eigen::VectorXd tau = torqueOf(data, 7, point, force);
     ContactParticleFilterSettings settings;
     settings.link_penalty = Eigen::VectorXd::Constant(7, 10.0);  // as hybrid.yaml: the tool's contact

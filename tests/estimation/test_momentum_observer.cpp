@@ -145,11 +145,7 @@ class QuadratureBound {
   Eigen::VectorXd previous_, before_;
 };
 
-struct Gains {
-  double gain, sample_period;
-};
-
-class MomentumObserverResponse : public ::testing::TestWithParam<Gains> {};
+class MomentumObserverResponse : public ::testing::TestWithParam<MomentumObserverSettings> {};
 
 // A constant τ_ext on four joints, the arm held by the tracking controller about a fixed posture:
 // r_k = τ_ext (1 − (1 − K_O Δ)^k) within the quadrature bound, and within K_O Δ e^{K_O Δ − 1}/2 |τ_ext|
@@ -158,10 +154,7 @@ class MomentumObserverResponse : public ::testing::TestWithParam<Gains> {};
 TEST_P(MomentumObserverResponse, ConvergesFirstOrderToAConstantExternalTorque) {
   const Model model = loadUrdf(kLwr);
   Data data(model);
-  const Gains gains = GetParam();
-  MomentumObserverSettings settings;
-  settings.gain = gains.gain;
-  settings.sample_period = gains.sample_period;
+  const MomentumObserverSettings settings = GetParam();
   MomentumObserver observer(model, settings);
   Eigen::VectorXd tau_ext(7);
   tau_ext << 2.0, 5.0, 0.0, -3.0, 0.0, 1.5, 0.0;
@@ -200,8 +193,9 @@ TEST_P(MomentumObserverResponse, ConvergesFirstOrderToAConstantExternalTorque) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GainsAndPeriods, MomentumObserverResponse,
-                         ::testing::Values(Gains{20.0, 1e-3}, Gains{100.0, 1e-3}, Gains{500.0, 1e-3}, Gains{100.0, 4e-3}),
-                         [](const ::testing::TestParamInfo<Gains>& info) {
+                         ::testing::Values(MomentumObserverSettings{20.0, 1e-3}, MomentumObserverSettings{100.0, 1e-3},
+                                           MomentumObserverSettings{500.0, 1e-3}, MomentumObserverSettings{100.0, 4e-3}),
+                         [](const ::testing::TestParamInfo<MomentumObserverSettings>& info) {
                            return "K" + std::to_string(static_cast<int>(info.param.gain)) + "_dt" +
                                   std::to_string(static_cast<int>(std::lround(info.param.sample_period * 1e3))) + "ms";
                          });
@@ -211,10 +205,7 @@ INSTANTIATE_TEST_SUITE_P(GainsAndPeriods, MomentumObserverResponse,
 TEST_P(MomentumObserverResponse, StaysNearZeroInFreeMotion) {
   const Model model = loadUrdf(kLwr);
   Data data(model);
-  const Gains gains = GetParam();
-  MomentumObserverSettings settings;
-  settings.gain = gains.gain;
-  settings.sample_period = gains.sample_period;
+  const MomentumObserverSettings settings = GetParam();
   MomentumObserver observer(model, settings);
   const Eigen::VectorXd q0 = startPosture();
   Eigen::VectorXd phase(7);

@@ -22,18 +22,24 @@ TEST(SimulatorAllocation, CounterSeesAllocations) {
   EXPECT_GE(counter.count(), 2);
 }
 
+// A hand (r = 0.04 m, 1e3 N/m) that comes in on link 3 (r = 0.065 m) during the first second and
+// ends 2.5 cm inside it: the contact begins at about 0.8 s, after the proprioceptive channel's tare
+// (0.3 s), in which the arm must be free.
+HumanHand approachingHand(const Model& model) {
+  Data data(model);
+  forwardKinematics(model, data, test::saggingStart());
+  const Eigen::Vector3d link3 = data.link_placement[3].act(Eigen::Vector3d(0, 0, 0.1));
+  ContactMaterial material;
+  material.stiffness = 1e3;
+  return HumanHand(model, 3, 0.04, material,
+                   {{0.0, link3 + Eigen::Vector3d(0, 0.2, 0)}, {1.0, link3 + Eigen::Vector3d(0, 0.08, 0)}});
+}
+
 TEST(SimulatorAllocation, StepAllocatesNothing) {
   const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
   ContactMaterial rough;
   rough.friction_coefficient = 0.4;
-  Data data(model);
-  forwardKinematics(model, data, test::saggingStart());
-  const Eigen::Vector3d link3 = data.link_placement[3].act(Eigen::Vector3d(0, 0, 0.1));
-  ContactMaterial hand_material;
-  hand_material.stiffness = 1e3;
-  const HumanHand hand(model, 3, 0.04, hand_material,
-                       {{0.0, link3 + Eigen::Vector3d(0, 0.2, 0)}, {1.0, link3 + Eigen::Vector3d(0, 0.08, 0)}});
-  Simulator sim(model, test::obstaclesOfEveryKind(rough), {hand}, SimulatorSettings{});
+  Simulator sim(model, test::obstaclesOfEveryKind(rough), {approachingHand(model)}, SimulatorSettings{});
   const test::StepAllocations steps = test::countStepAllocations(sim, 1500);
   EXPECT_EQ(steps.allocations, 0);
   EXPECT_TRUE(steps.all_ok);
@@ -43,20 +49,10 @@ TEST(SimulatorAllocation, StepAllocatesNothing) {
 
 TEST(SimulatorAllocation, ProprioceptiveStepAllocatesNothing) {
   const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
-  Data data(model);
-  forwardKinematics(model, data, test::saggingStart());
-  const Eigen::Vector3d link3 = data.link_placement[3].act(Eigen::Vector3d(0, 0, 0.1));
-  ContactMaterial hand_material;
-  hand_material.stiffness = 1e3;
-  // After the channel's tare (0.3 s, which runs too), the hand comes 2.5 cm inside link 3's cylinder
-  // (r = 0.065 m + 0.04 m): the filter has a contact to track from 0.45 s on.
-  const HumanHand hand(model, 3, 0.04, hand_material,
-                       {{0.0, link3 + Eigen::Vector3d(0, 0.2, 0)},
-                        {0.35, link3 + Eigen::Vector3d(0, 0.2, 0)},
-                        {0.45, link3 + Eigen::Vector3d(0, 0.08, 0)}});
   SimulatorSettings settings;
   settings.feedback.mode = FeedbackMode::Proprioceptive;
-  Simulator sim(model, test::obstaclesOfEveryKind(ContactMaterial{}), {hand}, settings);
+  // The tare runs first, then the filter tracks the hand's contact.
+  Simulator sim(model, test::obstaclesOfEveryKind(ContactMaterial{}), {approachingHand(model)}, settings);
   const test::StepAllocations steps = test::countStepAllocations(sim, 1500);
   EXPECT_EQ(steps.allocations, 0);
   EXPECT_TRUE(steps.all_ok);

@@ -130,10 +130,9 @@ class ContactFeedbackChannel {
   const ContactFeedbackChannelSettings& settings() const { return settings_; }
   // Proprioceptive mode: τ̂_ext at the latest update [N m], and the localizer (else nullptr).
   const MomentumObserver* observer() const { return observer_.get(); }
-  // Proprioceptive mode: the tare subtracted from τ̂_ext [N m] (nv; zero before it is taken), and
-  // whether it has been taken.
+  // Proprioceptive mode: the tare subtracted from τ̂_ext [N m] (nv; while it is being taken, the mean
+  // so far).
   const Eigen::VectorXd& tare() const { return tare_; }
-  bool tared() const { return tared_; }
   const ContactParticleFilter* localizer() const { return localizer_.get(); }
 
  private:
@@ -171,9 +170,9 @@ class ContactFeedbackChannel {
   Eigen::VectorXd residual_sigma_;                       // nv [N m], the residual's σ per joint
   bool sensing_ = false;                                 // the observer has started
   double sensing_since_ = 0.0;                           // [s], its first reading
-  Eigen::VectorXd tare_, tare_sum_, corrected_;          // nv [N m]: the tare, its sum, τ̂_ext less the tare
-  int tare_samples_ = 0;
-  bool tared_ = false;
+  Eigen::VectorXd tare_, corrected_;                     // nv [N m]: the tare, τ̂_ext less the tare
+  int tare_samples_ = 0;                                 // readings in the tare so far
+  bool tared_ = false;                                   // the tare is taken: the localizer runs
   double last_estimate_ = 0.0;                           // [s], the localizer's previous run
 };
 
