@@ -68,7 +68,9 @@ void perCallCounters(benchmark::State& state, const std::vector<double>& call_us
   state.SetItemsProcessed(static_cast<int64_t>(call_us.size()));
 }
 
-void BM_ContactParticleFilterUpdate(benchmark::State& state) {
+// `refined`: the reported point refined in the tangent plane (the default), or the best particle's
+// (point_refinement = 0), to weigh the refinement's cost.
+void BM_ContactParticleFilterUpdate(benchmark::State& state, bool refined) {
   const int contacts = static_cast<int>(state.range(0));
   const cfmpc::Model& m = model();
   cfmpc::Data data(m);
@@ -77,6 +79,7 @@ void BM_ContactParticleFilterUpdate(benchmark::State& state) {
   constexpr double kSigma = 0.05;  // [N m]
   cfmpc::ContactParticleFilterSettings settings;
   settings.residual_noise = kSigma;
+  if (!refined) settings.point_refinement = 0.0;
   cfmpc::ContactParticleFilter filter(m, settings);
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
   if (contacts >= 1) tau += normalContactTorque(filter, data, 7, 0);
@@ -148,7 +151,8 @@ void BM_MomentumObserverUpdate(benchmark::State& state) {
 using cfmpc::bench::contactCounts;
 using cfmpc::bench::statistics;
 
-BENCHMARK(BM_ContactParticleFilterUpdate)->Apply(contactCounts);
+BENCHMARK_CAPTURE(BM_ContactParticleFilterUpdate, refined, true)->Apply(contactCounts);
+BENCHMARK_CAPTURE(BM_ContactParticleFilterUpdate, best_particle, false)->Apply(contactCounts);
 BENCHMARK(BM_MomentumObserverUpdate)->Apply(statistics);
 
 }  // namespace

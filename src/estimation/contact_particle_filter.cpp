@@ -46,6 +46,9 @@ ContactParticleFilter::ContactParticleFilter(const Model& model, const ContactPa
   require(std::isfinite(s.force_prior) && s.force_prior > 0.0, "force_prior", s.force_prior, "finite and > 0 N");
   require(std::isfinite(s.distal_link_penalty) && s.distal_link_penalty >= 0.0, "distal_link_penalty", s.distal_link_penalty,
           "finite and >= 0");
+  require(std::isfinite(s.point_refinement) && s.point_refinement >= 0.0, "point_refinement", s.point_refinement,
+          "finite and >= 0 m");
+  require(std::isfinite(s.point_memory) && s.point_memory > 0.0, "point_memory", s.point_memory, "finite and > 0 s");
   require(std::isfinite(s.settle_time) && s.settle_time >= 0.0, "settle_time", s.settle_time, "finite and >= 0 s");
   for (int i = 0; i < 3; ++i)
     require(std::isfinite(s.walk_steps(i)) && s.walk_steps(i) > 0.0, "walk_steps", s.walk_steps(i), "finite and > 0 m");
@@ -148,6 +151,64 @@ double ContactParticleFilter::fit(const Candidate* candidates, int count, int fi
   return residual_.squaredNorm() + force_cost;
 }
 
+void ContactParticleFilter::refinePoints(int count) {
+  // For contact i with the others' forces held: unknowns x = (δ, Δf), δ the point's move along the
+  // tangents t1, t2 at its particle, Δf along n, t1, t2 (a force inside a cone). Joint k ≤ link
+  // feels fᵀ(v_k + ω_k × r) / σ_k (S_k = (v_k; ω_k)), so ∂/∂δ = (f × ω_k)ᵀ[t1 t2] / σ_k and
+  // ∂/∂f = (v_k + ω_k × r)ᵀ / σ_k. One Gauss–Newton step on ‖residual‖² + ‖f + Δf‖²/σ_f² + ‖δ‖²/σ_r²
+  // moves the point; the forces are then fit again (inside their cones) and the step is kept only
+  // if the cost did not rise.
+  const double point_prior = 1.0 / (settings_.point_refinement * settings_.point_refinement);
+  const double force_prior = 1.0 / (settings_.force_prior * settings_.force_prior);
+  for (int i = 0; i < count; ++i) {
+    Candidate& c = others_[static_cast<size_t>(i)];
+    const Eigen::Vector3d f = fitted_forces_[static_cast<size_t>(i)];
+    Eigen::Vector3d t1, t2;
+    tangentsOf(c.inward, t1, t2);
+    Eigen::Matrix<double, 5, 5> normal = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> gradient = Eigen::Matrix<double, 5, 1>::Zero();
+    for (int k = 1; k <= c.link; ++k) {
+      const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
+      const Eigen::Vector3d omega = S.tail<3>(), lever = f.cross(omega), arm = S.head<3>() + omega.cross(c.point);
+      Eigen::Matrix<double, 5, 1> row;
+      row << lever.dot(t1), lever.dot(t2), arm.dot(c.inward), arm.dot(t1), arm.dot(t2);
+      row *= inverse_sigma_(k - 1);
+      normal.noalias() += row * row.transpose();
+      gradient.noalias() += row * residual_(k - 1);
+    }
+    normal.diagonal().head<2>().array() += point_prior;
+    normal.diagonal().tail<3>().array() += force_prior;
+    gradient.tail<3>() -= force_prior * Eigen::Vector3d(f.dot(c.inward), f.dot(t1), f.dot(t2));
+    const Eigen::Matrix<double, 5, 1> step = normal.ldlt().solve(gradient);
+    if (!step.allFinite()) continue;
+    const Eigen::Vector3d before = c.point;
+    const double cost = residual_cost_;
+    c.point += step(0) * t1 + step(1) * t2;
+    residual_cost_ = fit(others_.data(), count);
+    if (residual_cost_ > cost) {
+      c.point = before;
+      residual_cost_ = fit(others_.data(), count);
+    }
+  }
+}
+
+void ContactParticleFilter::smoothPoints(int count, double forgetting) {
+  int i = 0;
+  for (Track& t : tracks_) {
+    if (!t.active || i >= count) continue;
+    Candidate& c = others_[static_cast<size_t>(i++)];
+    const Transform& placement = data_.link_placement[static_cast<size_t>(c.link)];
+    const Eigen::Vector3d local = placement.rotation.transpose() * (c.point - placement.translation);
+    if (t.reported_valid && (local - t.reported).norm() < settings_.walk_steps(2))
+      t.reported = forgetting * t.reported + (1.0 - forgetting) * local;
+    else
+      t.reported = local;
+    t.reported_valid = true;
+    c.point = placement.act(t.reported);
+  }
+  residual_cost_ = fit(others_.data(), count);
+}
+
 bool ContactParticleFilter::linkTracked(int link, int except) const {
   for (size_t i = 0; i < tracks_.size(); ++i)
     if (static_cast<int>(i) != except && tracks_[i].active && tracks_[i].link == link) return true;
@@ -176,6 +237,7 @@ void ContactParticleFilter::startTrack(int index, int link, const SurfacePoint& 
   t.link = link;
   t.best = 0;
   t.age = 0.0;
+  t.reported_valid = false;
   const size_t count = t.particles.size();
   for (size_t j = 0; j < count; ++j) {
     Particle& p = t.particles[j];
@@ -383,6 +445,13 @@ void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   if (count > 0) {
     count = gatherOthers(-1);
     residual_cost_ = fit(others_.data(), count);
+    // A frictionless force turns with the normal as its point moves on a curved surface, which a
+    // move in the tangent plane under a fixed direction does not model: there the best particle,
+    // whose normal is the surface's, is the better point.
+    if (settings_.point_refinement > 0.0 && edges_ > 1) {
+      refinePoints(count);
+      smoothPoints(count, std::exp(-std::max(elapsed, 0.0) / settings_.point_memory));
+    }
     for (int i = 0; i < count; ++i) {
       ContactFeedback& f = output_[static_cast<size_t>(output_count_++)];
       f.link = others_[static_cast<size_t>(i)].link;

@@ -349,8 +349,8 @@ ContactEstimatorPerformance readEstimator(const Field& f, ContactEstimatorPerfor
 void readProprioceptive(const Field& f, int n, double control_period, ProprioceptiveFeedbackSettings& p) {
   f.expectMap({"observer_gain", "rate", "latency", "position_noise", "velocity_noise", "torque_noise", "max_contacts",
                "particles_per_contact", "exploration_particles_per_link", "friction_coefficient", "residual_floor",
-               "detection_threshold", "new_contact_gain", "removal_gain", "force_prior", "distal_link_penalty", "link_penalty", "memory",
-               "settle_time", "tare_time"});
+               "detection_threshold", "new_contact_gain", "removal_gain", "force_prior", "distal_link_penalty", "link_penalty",
+               "point_refinement", "point_memory", "memory", "settle_time", "tare_time"});
   ContactParticleFilterSettings& l = p.localizer;
   if (f.has("observer_gain")) {
     p.observer.gain = f["observer_gain"].positive(" 1/s");
@@ -384,6 +384,8 @@ void readProprioceptive(const Field& f, int n, double control_period, Propriocep
   if (f.has("force_prior")) l.force_prior = f["force_prior"].positive(" N");
   if (f.has("distal_link_penalty")) l.distal_link_penalty = f["distal_link_penalty"].nonNegative("");
   if (f.has("link_penalty")) l.link_penalty = f["link_penalty"].jointValues(n, "");
+  if (f.has("point_refinement")) l.point_refinement = f["point_refinement"].nonNegative(" m");
+  if (f.has("point_memory")) l.point_memory = f["point_memory"].positive(" s");
   if (f.has("memory")) l.memory = f["memory"].positive(" s");
   if (f.has("settle_time")) l.settle_time = f["settle_time"].nonNegative(" s");
 }

@@ -198,8 +198,11 @@ void exactContactsOnEveryLink(double mu, double tangential) {
       const std::string where = "link " + std::to_string(link) + " sample " + std::to_string(truth.sample);
       ASSERT_GE(o.contacts, 1u) << where;
       // The reported point is on the reported link's surface (the particles live there); 1e-9 m is
-      // rounding through the link placement.
-      EXPECT_LT(o.off_surface, 1e-9) << where;
+      // rounding through the link placement. Inside a cone it is the best particle moved within
+      // the surface's tangent plane and averaged over time (refinePoints): off the surface by the
+      // plane's sag and the mean's chord: measured ≤ 0.27 mm where the point is determined (links 6
+      // and 7) and ≤ 0.73 mm where it is not (link 4's push named on link 5's sphere).
+      EXPECT_LT(o.off_surface, mu == 0.0 ? 1e-9 : 1e-3) << where;
       // It explains τ_ext: ‖Σ Jᵀf̂ − τ‖ ≤ 0.01 N m, 10 σ of the filter's residual_noise (1e-3);
       // measured ≤ 3.1e-3 N m (link 5 in the cone, 5 equations for 5 unknowns), see the printout.
       EXPECT_LT(o.unexplained, 1e-2) << where;
@@ -441,12 +444,14 @@ TEST(ContactParticleFilter, TheObstaclesPushOnThePlanarArmIsOneTorqueForManyForc
 
 // (f) The hybrid scenario's constant pose (examples/scenarios/hybrid.yaml, at 36 s) on the built-in
 // plant: the flange, a little tilted, presses the wall with its rim (link 7's cylinder, radius
-// 0.04 m), 19.8 N along the tool's axis. With the channel's residual noise (σ per joint as it
-// computes them, correlated over 10 ms like the observer's) the filter's point is pulled inside the
-// rim: every point beyond it is off the surface, so the noise's spread is cut on one side. 5 mm
-// inside the rim the same noise leaves the point unbiased. The hybrid's constant-pose force error
-// (0.2 N on the built-in plant) comes from this offset (docs/notes/proprioceptive-feedback.md).
-TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedInsideIt) {
+// 0.04 m), 19.8 N along the tool's axis, with the channel's residual noise (σ per joint as it
+// computes them, correlated over 10 ms like the observer's). The particles alone put the point
+// inside the rim: every point beyond it is off the surface, so the noise's spread is cut on one
+// side; 5 mm inside the rim the same noise leaves them unbiased. Before the reported point was
+// refined in the tangent plane, this offset made the hybrid's constant-pose force error (0.2 N on
+// the built-in plant, docs/notes/proprioceptive-feedback.md). The refined point is unbiased at the
+// rim too.
+TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedAtIt) {
   const Model& model = lwr();
   Data data(model);
   const Eigen::VectorXd q =
@@ -455,7 +460,7 @@ TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedInsideIt) {
   const Eigen::VectorXd sigma = (Eigen::VectorXd(7) << 0.23, 0.20, 0.05, 0.08, 0.02, 0.02, 0.012).finished();
   const Eigen::VectorXd weights = (sigma.array().square() + 0.1 * 0.1).sqrt();  // the channel's 0.1 N m floor
   const Eigen::Vector3d force(-19.8, 0.0, 0.0);
-  auto meanRadialError = [&](double radius) {
+  auto meanRadialError = [&](double radius, double point_refinement) {
     // Link 7's frame: on the face (z = 0.078 m), `radius` from the axis toward the wall's contact.
     const Eigen::Vector3d radial = Eigen::Vector3d(-0.0399, -0.0020, 0.0).normalized();
     const Eigen::Vector3d point = radius * radial + Eigen::Vector3d(0.0, 0.0, 0.078);
@@ -463,6 +468,7 @@ TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedInsideIt) {
     ContactParticleFilterSettings settings;
     settings.link_penalty = Eigen::VectorXd::Constant(7, 10.0);  // as hybrid.yaml: the tool's contact
     settings.link_penalty(6) = 0.0;
+    settings.point_refinement = point_refinement;
     ContactParticleFilter filter(model, settings);
     std::mt19937 random(3);
     std::normal_distribution<double> normal;
@@ -482,10 +488,14 @@ TEST(ContactParticleFilter, ANoisyPushAtARimIsPlacedInsideIt) {
     EXPECT_GT(count, 3000) << "the tool's contact, radius " << radius;
     return sum / std::max(count, 1);
   };
-  const double at_rim = meanRadialError(0.04), inside = meanRadialError(0.035);
-  std::printf("[ rim ] mean radial error of the point: %.2f mm at the rim, %.2f mm 5 mm inside it\n", 1e3 * at_rim,
-              1e3 * inside);
-  EXPECT_LT(at_rim, -0.5e-3);
+  const double refined = ContactParticleFilterSettings{}.point_refinement;
+  const double particle_at_rim = meanRadialError(0.04, 0.0), particle_inside = meanRadialError(0.035, 0.0);
+  const double at_rim = meanRadialError(0.04, refined), inside = meanRadialError(0.035, refined);
+  std::printf("[ rim ] mean radial error of the point: best particle %.2f mm at the rim, %.2f mm 5 mm inside it; "
+              "refined %.2f mm and %.2f mm\n", 1e3 * particle_at_rim, 1e3 * particle_inside, 1e3 * at_rim, 1e3 * inside);
+  EXPECT_LT(particle_at_rim, -0.5e-3);
+  EXPECT_LT(std::abs(particle_inside), 0.3e-3);
+  EXPECT_LT(std::abs(at_rim), 0.3e-3);
   EXPECT_LT(std::abs(inside), 0.3e-3);
 }
 
@@ -536,6 +546,10 @@ TEST(ContactParticleFilter, BadSettingsThrowNamingTheSetting) {
       {"force_prior", [](ContactParticleFilterSettings& s) { s.force_prior = s_nan; }},
       {"distal_link_penalty", [](ContactParticleFilterSettings& s) { s.distal_link_penalty = -1.0; }},
       {"memory", [](ContactParticleFilterSettings& s) { s.memory = 0.0; }},
+      {"point_refinement", [](ContactParticleFilterSettings& s) { s.point_refinement = -1e-3; }},
+      {"point_refinement", [](ContactParticleFilterSettings& s) { s.point_refinement = s_inf; }},
+      {"point_memory", [](ContactParticleFilterSettings& s) { s.point_memory = 0.0; }},
+      {"point_memory", [](ContactParticleFilterSettings& s) { s.point_memory = s_nan; }},
       {"settle_time", [](ContactParticleFilterSettings& s) { s.settle_time = -1e-3; }},
       {"walk_steps", [](ContactParticleFilterSettings& s) { s.walk_steps(1) = 0.0; }},
       {"walk_steps", [](ContactParticleFilterSettings& s) { s.walk_steps(2) = s_nan; }},

@@ -233,7 +233,10 @@ INSTANTIATE_TEST_SUITE_P(
                   "feedback.proprioceptive.link_penalty", "expected a list of 7 finite numbers"},
         ErrorCase{"tare_time_too_short", "metrics:",
                   "feedback: {mode: proprioceptive, proprioceptive: {tare_time: 0.02}}\nmetrics:",
-                  "feedback.proprioceptive.tare_time", "expected 0 (no tare) or >= 5/observer_gain"}),
+                  "feedback.proprioceptive.tare_time", "expected 0 (no tare) or >= 5/observer_gain"},
+        ErrorCase{"point_memory_zero", "metrics:",
+                  "feedback: {mode: proprioceptive, proprioceptive: {point_memory: 0}}\nmetrics:",
+                  "feedback.proprioceptive.point_memory", "expected a finite number > 0 s"}),
     [](const ::testing::TestParamInfo<ErrorCase>& info) { return std::string(info.param.name); });
 
 TEST(ScenarioLoader, OverrideErrorsNameTheKey) {

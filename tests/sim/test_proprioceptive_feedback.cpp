@@ -239,7 +239,7 @@ TEST(ProprioceptiveFeedback, WithoutContactTheResidualIsNoiseAndNothingIsReporte
 // in scripts/mujoco-figures.sh). Its joint torque sensors read the true g(q), so the observer's
 // residual settles at g(q) − g_true(q) = −0.05 g(q), 1.1 N m on joint 2, for the whole run.
 // - Without a tare that residual is reported as a contact.
-// - With the default tare (0.3 s) nothing is reported.
+// - With a tare of 0.3 s nothing is reported.
 // - A 10 N push on link 7 from 1 s on is then found at its point and force, as without a model error.
 // The sensors are noise-free here (the floor alone is the σ), so that what is left is the tare's
 // own work.
@@ -316,8 +316,8 @@ Simulator pushingSimulator(const Model& model, std::uint64_t seed, double& hold_
   ContactMaterial material;
   material.stiffness = 1e3;
   material.damping = 10.0;
-  // The hand comes in after the channel's tare (0.3 s), in which the arm must be free.
-  const double arrival = 0.4;
+  // The hand comes in after the channel's tare, in which the arm must be free.
+  const double arrival = ProprioceptiveFeedbackSettings{}.tare_time + 0.1;
   hold_start = arrival + 0.15;
   const HumanHand hand(model, 7, radius, material,
                        {{0.0, center + (touching + 0.02) * side},
@@ -361,7 +361,7 @@ TEST(ProprioceptiveFeedback, FindsASteadyPushOnLinkSevenAndItsForce) {
   const Eigen::MatrixXd M = crba(model, data, kPose);
   double worst_force_error = 0.0, sum_force_error = 0.0, worst_point_error = 0.0, force_sum = 0.0;
   int checked = 0, wrong_link = 0, missing = 0;
-  const int steps = 1200;  // the hold starts at 0.55 s; checked from 0.3 s past it
+  const int steps = static_cast<int>(std::lround(1e3 * (hold_start + 0.65)));  // checked from 0.3 s into the hold
   for (int i = 0; i < steps; ++i) {
     const Eigen::VectorXd command = gravityTorque(model, data, sim.last().q) + 3600.0 * M * (kPose - sim.last().q) -
                                     120.0 * M * sim.last().v;
@@ -415,8 +415,10 @@ TEST(ProprioceptiveFeedback, FindsASteadyPushOnLinkSevenAndItsForce) {
 
 TEST(ProprioceptiveFeedback, RepeatsItselfForASeed) {
   const Model model = loadUrdf(kLwr);
-  const PushRun a = runPush(model, 11, 900), b = runPush(model, 11, 900), c = runPush(model, 12, 900);
-  EXPECT_GT(a.feedback.size(), 100u);  // the push is found within the 900 periods
+  // Half a second from the hand's arrival (after the tare).
+  const int steps = static_cast<int>(std::lround(1e3 * (ProprioceptiveFeedbackSettings{}.tare_time + 0.6)));
+  const PushRun a = runPush(model, 11, steps), b = runPush(model, 11, steps), c = runPush(model, 12, steps);
+  EXPECT_GT(a.feedback.size(), 100u);  // the push is found within them
   EXPECT_EQ(a.feedback, b.feedback);
   EXPECT_EQ(a.residual, b.residual);
   EXPECT_EQ(a.states, b.states);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include "cfmpc/dynamics/kinematics.hpp"
@@ -22,9 +23,12 @@ TEST(SimulatorAllocation, CounterSeesAllocations) {
   EXPECT_GE(counter.count(), 2);
 }
 
-// A hand (r = 0.04 m, 1e3 N/m) that comes in on link 3 (r = 0.065 m) during the first second and
-// ends 2.5 cm inside it: the contact begins at about 0.8 s, after the proprioceptive channel's tare
-// (0.3 s), in which the arm must be free.
+// A hand (r = 0.04 m, 1e3 N/m) that comes in on link 3 (r = 0.065 m) within a second of the
+// proprioceptive channel's tare, in which the arm must be free, and ends 2.5 cm inside it: the
+// contact begins about 0.8 s after the tare.
+const double kHandStart = ProprioceptiveFeedbackSettings{}.tare_time;
+const int kSteps = static_cast<int>(std::lround(1e3 * (kHandStart + 1.5)));  // 1 ms periods
+
 HumanHand approachingHand(const Model& model) {
   Data data(model);
   forwardKinematics(model, data, test::saggingStart());
@@ -32,7 +36,8 @@ HumanHand approachingHand(const Model& model) {
   ContactMaterial material;
   material.stiffness = 1e3;
   return HumanHand(model, 3, 0.04, material,
-                   {{0.0, link3 + Eigen::Vector3d(0, 0.2, 0)}, {1.0, link3 + Eigen::Vector3d(0, 0.08, 0)}});
+                   {{0.0, link3 + Eigen::Vector3d(0, 0.2, 0)}, {kHandStart, link3 + Eigen::Vector3d(0, 0.2, 0)},
+                    {kHandStart + 1.0, link3 + Eigen::Vector3d(0, 0.08, 0)}});
 }
 
 TEST(SimulatorAllocation, StepAllocatesNothing) {
@@ -40,7 +45,7 @@ TEST(SimulatorAllocation, StepAllocatesNothing) {
   ContactMaterial rough;
   rough.friction_coefficient = 0.4;
   Simulator sim(model, test::obstaclesOfEveryKind(rough), {approachingHand(model)}, SimulatorSettings{});
-  const test::StepAllocations steps = test::countStepAllocations(sim, 1500);
+  const test::StepAllocations steps = test::countStepAllocations(sim, kSteps);
   EXPECT_EQ(steps.allocations, 0);
   EXPECT_TRUE(steps.all_ok);
   EXPECT_GE(steps.most_contacts, 2u);  // the steps exercised several contacts at once
@@ -53,7 +58,7 @@ TEST(SimulatorAllocation, ProprioceptiveStepAllocatesNothing) {
   settings.feedback.mode = FeedbackMode::Proprioceptive;
   // The tare runs first, then the filter tracks the hand's contact.
   Simulator sim(model, test::obstaclesOfEveryKind(ContactMaterial{}), {approachingHand(model)}, settings);
-  const test::StepAllocations steps = test::countStepAllocations(sim, 1500);
+  const test::StepAllocations steps = test::countStepAllocations(sim, kSteps);
   EXPECT_EQ(steps.allocations, 0);
   EXPECT_TRUE(steps.all_ok);
   EXPECT_GE(steps.most_contacts, 1u);

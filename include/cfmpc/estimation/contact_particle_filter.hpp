@@ -33,6 +33,15 @@
 // is looked for only once the tracked contacts have settled. A contact whose removal
 // would raise the cost by less than removal_gain is dropped.
 //
+// Inside a friction cone (μ > 0) the reported point is the best particle moved, within the
+// surface's tangent plane there, to the least-squares point of the current sample (Gauss–Newton on
+// point and force, a Gaussian prior of width point_refinement on the move), averaged on the link
+// over point_memory. Particles cannot leave the surface, so where the true point lies at an edge (a
+// tool pressing a wall with its rim) the noise's spread of the particles is cut on one side and the
+// best particle sits inside the edge on average; the tangent plane is not cut. A contact's point
+// stays put on its link while the contact lasts (the controller's model, paper §II-B), so its mean
+// may be taken over longer than the particles' memory.
+//
 // What τ̂_ext can tell. A contact on link k moves only joints 1..k: on link 1 one equation holds
 // the force and its point, on link 2 two. There the point is not determined by one sample; the
 // filter returns a point and force that explain τ̂_ext (its cost is near zero), not necessarily the
@@ -70,6 +79,10 @@ struct ContactParticleFilterSettings {
   // [χ²] per moving link (nv, or empty for none), for a new contact on it: what the task knows of
   // where contacts are (a force-controlled tool: every link but the last one pays).
   Eigen::VectorXd link_penalty;
+  // [m], σ of a Gaussian prior on how far the reported point may leave the best particle within
+  // the surface's tangent plane (0: the best particle itself).
+  double point_refinement = 0.02;
+  double point_memory = 0.1;                // [s], forgetting time of the reported point's mean on its link
   double memory = 0.02;                     // [s], forgetting time of a particle's accumulated cost
   double settle_time = 0.02;                // [s], a new contact's time to converge before another is looked for
   Eigen::Vector3d walk_steps{0.0005, 0.003, 0.015};  // [m], σ of the particles' random walks
@@ -113,6 +126,8 @@ class ContactParticleFilter {
     std::vector<Particle> particles, resampled;  // particles_per_contact
     int best = 0;
     double age = 0.0;  // [s], since the contact was found
+    Eigen::Vector3d reported = Eigen::Vector3d::Zero();  // link frame, the refined point's running mean
+    bool reported_valid = false;
   };
   // A contact candidate in the world: where, which way is in.
   struct Candidate {
@@ -128,6 +143,13 @@ class ContactParticleFilter {
   void updateTrack(int index, double forgetting);
   void startTrack(int index, int link, const SurfacePoint& seed);
   void resample(Track& t);
+  // Moves each of the `count` contacts in others_ within its tangent plane to the least-squares
+  // point of the current sample (fitted forces and residual_ updated).
+  void refinePoints(int count);
+  // Replaces each refined point with its running mean on the link (forgetting factor `forgetting`),
+  // restarted where the point moved by more than the particles' largest walk step; forces and
+  // residual_ fit again.
+  void smoothPoints(int count, double forgetting);
   bool linkTracked(int link, int except = -1) const;
   int activeCount() const;
   // Candidates of the active tracks except `except`, in track order, into others_; their count.

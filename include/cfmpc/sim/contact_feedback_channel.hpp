@@ -77,8 +77,10 @@ struct ProprioceptiveFeedbackSettings {
   // The residual's mean over it, once the observer has settled (5/K_O), is what the model gets
   // wrong at rest (Δg(q) of the masses it does not know, the torque sensors' offsets). It is
   // subtracted from τ̂_ext from then on, as an F/T sensor is zeroed, and no contact is reported
-  // before the tare ends. 0: no tare.
-  double tare_time = 0.3;
+  // before the tare ends. 0: no tare. The mean's own error, of noise correlated over 1/K_O, falls
+  // as 1/√tare_time and stays in τ̂_ext as a bias: a second holds it below what moves a tool's
+  // point (0.3 s left the hybrid's constant-pose force 0.12 N off, docs/notes/proprioceptive-feedback.md).
+  double tare_time = 1.0;
 
   // [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages the
   // readings after it, so a tare_time other than 0 must exceed it by one update period.
