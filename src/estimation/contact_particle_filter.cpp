@@ -193,12 +193,12 @@ void ContactParticleFilter::refinePoints(int count) {
 }
 
 void ContactParticleFilter::smoothPoints(int count, double forgetting) {
-  int i = 0;
+  int i = 0;  // others_ holds the active tracks' candidates in track order (gatherOthers)
   for (Track& t : tracks_) {
-    if (!t.active || i >= count) continue;
+    if (!t.active) continue;
     Candidate& c = others_[static_cast<size_t>(i++)];
     const Transform& placement = data_.link_placement[static_cast<size_t>(c.link)];
-    const Eigen::Vector3d local = placement.rotation.transpose() * (c.point - placement.translation);
+    const Eigen::Vector3d local = placement.inverse().act(c.point);
     if (t.reported_valid && (local - t.reported).norm() < settings_.walk_steps(2))
       t.reported = forgetting * t.reported + (1.0 - forgetting) * local;
     else
