@@ -54,10 +54,11 @@ add_library(cfmpc
   src/sim/model_errors.cpp
   src/sim/obstacle.cpp
   src/sim/penetration.cpp
+  src/sim/plant_settings.cpp
   src/sim/rigid_body_plant.cpp
   src/sim/simulator.cpp
   src/sim/step_stability.cpp
-  src/sim/true_contact.cpp
+  src/sim/true_contacts.cpp
 )
 add_library(cfmpc::cfmpc ALIAS cfmpc)
 target_include_directories(cfmpc PUBLIC

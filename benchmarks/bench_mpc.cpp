@@ -178,7 +178,7 @@ void registerScenario(const std::string& name) {
   auto scenario = std::make_shared<cfmpc::Scenario>(cfmpc::loadScenario(g_scenario_dir + "/" + name + ".yaml", overrides));
   if (scenario->update_mode != cfmpc::UpdateMode::LockStep)
     die("scenario " + name + ": replay needs update_mode lock_step (one update per control period)");
-  const long updates = std::lround(scenario->duration / scenario->simulator.plant.control_period);
+  const long updates = std::lround(scenario->duration / scenario->plant.control_period);
   auto recording = std::make_shared<Recording>();
   auto* b = benchmark::RegisterBenchmark(("BM_MpcUpdateScenario/" + name).c_str(), [=](benchmark::State& state) {
     if (recording->updates.empty()) *recording = recordScenario(*scenario);

@@ -34,11 +34,11 @@ int main(int argc, char** argv) try {
   std::vector<cfmpc::HumanHand> hands;
   for (const cfmpc::ScenarioHand& h : scenario.hands)
     hands.emplace_back(*model, h.link, h.radius, h.material, h.path, h.interpolation);
-  cfmpc::Simulator robot(*model, cfmpc::Environment(scenario.obstacles), hands, scenario.simulator);
+  cfmpc::Simulator robot(*model, cfmpc::Environment(scenario.obstacles), hands, cfmpc::SimulatorSettings{scenario.plant});
   robot.reset(scenario.initial_q, scenario.initial_v);
 
   cfmpc::RealTimeRunnerSettings settings;
-  settings.control_period = scenario.simulator.plant.control_period;
+  settings.control_period = scenario.plant.control_period;
   settings.mpc_priority = real_time ? 80 : 0;  // below the control loop's 90: the loop preempts the solve
   cfmpc::RealTimeRunner runner(model, scenario.controller,
                                std::make_shared<cfmpc::PiecewiseTrajectory>(scenario.reference), settings);

@@ -70,7 +70,7 @@ const Setup& setup() {
     cfmpc::Data data(*model);
     cfmpc::forwardKinematics(*model, data, scenario.initial_q);
     return Setup{model, scenario.controller, std::make_shared<const cfmpc::PiecewiseTrajectory>(scenario.reference),
-                 x0, data, scenario.simulator.plant.control_period};
+                 x0, data, scenario.plant.control_period};
   }();
   return s;
 }

@@ -35,7 +35,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
     require(s.controller.ocp.horizon >= 1 && s.controller.ocp.horizon <= 1000, "horizon within 1..1000");
     require(s.controller.solver.max_iterations >= 1 && s.controller.solver.max_iterations <= 1000,
             "solver_iterations within 1..1000");
-    require(s.simulator.plant.sub_steps >= 1 && s.simulator.plant.sub_steps <= 1000, "sub_steps within 1..1000");
+    require(s.plant.sub_steps >= 1 && s.plant.sub_steps <= 1000, "sub_steps within 1..1000");
     require(s.log_every >= 1, "log_every >= 1");
     require(s.initial_q.size() == s.initial_v.size() && s.initial_q.allFinite() && s.initial_v.allFinite(),
             "a finite initial state of one size");

@@ -6,8 +6,12 @@
 #
 #   git worktree add /tmp/base <commit> && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build --target cfmpc_scenario
 #   scripts/compare-scenarios.sh /tmp/base/build build
+#   scripts/compare-scenarios.sh --all /tmp/base/build build   # also: feedback from the joint torques,
+#                                                              # and both files on MuJoCo (μ = 1)
 set -euo pipefail
-[ $# -eq 2 ] || { echo "usage: $0 OLD_BUILD_DIR NEW_BUILD_DIR" >&2; exit 2; }
+all=0
+[ "${1:-}" = --all ] && { all=1; shift; }
+[ $# -eq 2 ] || { echo "usage: $0 [--all] OLD_BUILD_DIR NEW_BUILD_DIR" >&2; exit 2; }
 source_of() { sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$1/CMakeCache.txt"; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
@@ -17,8 +21,17 @@ strip_log() {  # drop the solve_time_ms column
                     { line = ""; for (i = 1; i <= NF; ++i) if (i != c) line = line (line == "" ? "" : OFS) $i; print line }' "$1"
 }
 status=0
-for case in "obstacle:obstacle.yaml" "obstacle_without_feedback:obstacle.yaml --no-contact-feedback" \
-            "hybrid:hybrid.yaml" "hybrid_without_feedback:hybrid.yaml --no-contact-feedback"; do
+cases=("obstacle:obstacle.yaml" "obstacle_without_feedback:obstacle.yaml --no-contact-feedback"
+       "hybrid:hybrid.yaml" "hybrid_without_feedback:hybrid.yaml --no-contact-feedback")
+if [ "$all" = 1 ]; then
+  mu1="--set world.obstacles.0.material.friction_coefficient=1"
+  cases+=("obstacle_proprioceptive:obstacle.yaml --set feedback.mode=proprioceptive"
+          "hybrid_proprioceptive:hybrid.yaml --set feedback.mode=proprioceptive"
+          "obstacle_mujoco:obstacle.yaml --plant mujoco $mu1"
+          "hybrid_mujoco:hybrid.yaml --plant mujoco $mu1 --set world.hands.0.material.friction_coefficient=1"
+          "hybrid_mujoco_proprioceptive:hybrid.yaml --plant mujoco --set feedback.mode=proprioceptive $mu1 --set world.hands.0.material.friction_coefficient=1")
+fi
+for case in "${cases[@]}"; do
   name=${case%%:*}
   read -r -a args <<< "${case#*:}"
   for side in old new; do

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Contact feedback from the joint torques alone (README.md, "Feedback from the joint torques"): both
 # scenario files at full length with feedback.mode: proprioceptive, on the built-in plant (three
-# seeds of the sensor noise and the filter) and, where cfmpc_scenario has it, on MuJoCo (as shipped,
-# μ = 1; with the LWR's model errors; the hybrid also frictionless), beside the same runs with the MCP-EP-like channel
+# seeds of the sensor noise and the filter) and, where cfmpc_scenario has it, on MuJoCo (friction
+# μ = 1; μ = 1 with the LWR's model errors; the hybrid also frictionless), beside the same runs with the MCP-EP-like channel
 # (feedback.mode: estimator) for the estimation-accuracy table.
 #
 #   scripts/proprioceptive-figures.sh [BUILD_DIR] [OUT_DIR]   # defaults: build, out/proprioceptive-figures
@@ -15,6 +15,11 @@ out=${2:-out/proprioceptive-figures}
 mkdir -p "$out"
 proprioceptive=(--set feedback.mode=proprioceptive)
 frictionless=(--set world.obstacles.0.material.friction_coefficient=0 --set world.hands.0.material.friction_coefficient=0)
+frictional() {  # scenario: μ = 1 on its box or wall, and on the hybrid's hand
+  echo --set world.obstacles.0.material.friction_coefficient=1
+  [ "$1" = hybrid ] && echo --set world.hands.0.material.friction_coefficient=1
+  return 0
+}
 # The LWR's model errors, as scripts/mujoco-figures.sh applies them.
 errors=(--set plant.joint_damping=0.5 --set plant.armature=0.05 --set plant.friction_loss=0.5 --set plant.mass_scale=1.05)
 
@@ -37,11 +42,12 @@ for scenario in obstacle hybrid; do
   run builtin_proprioceptive_seed3 "$scenario" "${proprioceptive[@]}" --set feedback.seed=3
   wait
   if [ "$mujoco" = 1 ]; then
-    run mujoco_estimator "$scenario" --plant mujoco &
-    run mujoco_proprioceptive "$scenario" --plant mujoco "${proprioceptive[@]}"
+    mapfile -t mu1 < <(frictional "$scenario" | tr ' ' '\n')
+    run mujoco_estimator "$scenario" --plant mujoco "${mu1[@]}" &
+    run mujoco_proprioceptive "$scenario" --plant mujoco "${mu1[@]}" "${proprioceptive[@]}"
     wait
-    run mujoco_lwr_errors_estimator "$scenario" --plant mujoco "${errors[@]}" &
-    run mujoco_lwr_errors_proprioceptive "$scenario" --plant mujoco "${errors[@]}" "${proprioceptive[@]}"
+    run mujoco_lwr_errors_estimator "$scenario" --plant mujoco "${mu1[@]}" "${errors[@]}" &
+    run mujoco_lwr_errors_proprioceptive "$scenario" --plant mujoco "${mu1[@]}" "${errors[@]}" "${proprioceptive[@]}"
     wait
     if [ "$scenario" = hybrid ]; then
       run mujoco_frictionless_estimator "$scenario" --plant mujoco "${frictionless[@]}" &

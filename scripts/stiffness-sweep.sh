@@ -8,8 +8,11 @@
 # material it cannot integrate and says how many sub-steps it needs).
 #
 #   scripts/stiffness-sweep.sh [BUILD_DIR] [OUT_DIR]      # defaults: build, out/stiffness-sweep
-#   PLANT=mujoco scripts/stiffness-sweep.sh ...           # on the MuJoCo plant, and its own rigid
-#                                                         # contact (stiffness: mujoco_default) too
+#   PLANT=mujoco scripts/stiffness-sweep.sh ...           # on the MuJoCo plant, with friction μ = 1
+#                                                         # on the box, and its own rigid contact
+#                                                         # (stiffness: mujoco_default) too
+#   FRICTION=μ ...                                        # the box's friction (default: none built
+#                                                         # in, 1 on MuJoCo)
 #
 # Writes OUT_DIR/<damping>_<stiffness>_{feedback,no_feedback}/ (summary.json, log.csv), the table
 # OUT_DIR/sweep.md and the plot OUT_DIR/stiffness_sweep.png (gnuplot).
@@ -20,6 +23,7 @@ out=${2:-out/stiffness-sweep}
 mkdir -p "$out"
 scenario=examples/scenarios/obstacle.yaml
 plant=${PLANT:-builtin}
+friction=${FRICTION:-$([ "$plant" = mujoco ] && echo 1 || echo 0)}
 
 sub_steps() {  # stiffness damping-convention → plant sub-steps per 1 ms
   case "$1:$2" in
@@ -43,6 +47,7 @@ for convention in ratio fixed; do
       [ "$feedback" = no_feedback ] && flags+=(--no-contact-feedback)
       "$build/cfmpc_scenario" "$scenario" --plant "$plant" "${flags[@]}" --out "$dir" --no-plots \
         --set "world.obstacles.0.material.stiffness=$k" --set "world.obstacles.0.material.damping=$d" \
+        --set "world.obstacles.0.material.friction_coefficient=$friction" \
         --set "plant.sub_steps=$(sub_steps "$k" "$convention")" --set log_every=2 > "$dir.txt" 2>&1 ||
         { echo "failed: $dir (see $dir.txt)"; cat "$dir.txt"; exit 1; }
       echo "$convention k=$k d=$d $feedback: $(grep -o 'onset on link.*' "$dir.txt" || echo 'no contact')"
@@ -55,7 +60,7 @@ if [ "$plant" = mujoco ]; then
     flags=()
     [ "$feedback" = no_feedback ] && flags+=(--no-contact-feedback)
     "$build/cfmpc_scenario" "$scenario" --plant mujoco "${flags[@]}" --out "$dir" --no-plots \
-      --set "world.obstacles.0.material={stiffness: mujoco_default}" --set log_every=2 > "$dir.txt" 2>&1 ||
+      --set "world.obstacles.0.material={stiffness: mujoco_default, friction_coefficient: $friction}" --set log_every=2 > "$dir.txt" 2>&1 ||
       { echo "failed: $dir (see $dir.txt)"; cat "$dir.txt"; exit 1; }
     echo "MuJoCo's rigid default $feedback: $(grep -o 'onset on link.*' "$dir.txt" || echo 'no contact')"
   done

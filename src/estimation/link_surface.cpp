@@ -62,77 +62,12 @@ SurfacePoint drawSurfacePoint(const CollisionShape& shape, std::mt19937_64& rand
 
 }  // namespace
 
-double surfaceArea(const CollisionShape& shape) {
-  switch (shape.type) {
-    case ShapeType::Sphere:
-      return 4.0 * kPi * shape.radius * shape.radius;
-    case ShapeType::Cylinder:
-      return 2.0 * kPi * shape.radius * (shape.length + shape.radius);
-    case ShapeType::Box:
-      return 2.0 * (shape.size.x() * shape.size.y() + shape.size.y() * shape.size.z() + shape.size.z() * shape.size.x());
-  }
-  return 0.0;
-}
-
-SurfacePoint nearestSurfacePoint(const CollisionShape& shape, const Eigen::Vector3d& point) {
-  const Eigen::Matrix3d& R = shape.placement.rotation;
-  const Eigen::Vector3d p = R.transpose() * (point - shape.placement.translation);
-  SurfacePoint local;
-  switch (shape.type) {
-    case ShapeType::Sphere: {
-      const double norm = p.norm();
-      local.outward_normal = norm > 1e-12 ? Eigen::Vector3d(p / norm) : Eigen::Vector3d::UnitZ();
-      local.point = shape.radius * local.outward_normal;
-      break;
-    }
-    case ShapeType::Cylinder: {
-      const double r = shape.radius, half = 0.5 * shape.length;
-      const double rho = std::hypot(p.x(), p.y());
-      const Eigen::Vector3d radial = rho > 1e-12 ? Eigen::Vector3d(p.x() / rho, p.y() / rho, 0.0) : Eigen::Vector3d::UnitX();
-      const Eigen::Vector3d axial(0.0, 0.0, p.z() >= 0.0 ? 1.0 : -1.0);
-      if (rho <= r && std::abs(p.z()) <= half) {  // inside: out through the nearer of the side and the cap
-        if (r - rho <= half - std::abs(p.z())) {
-          local.point = r * radial + Eigen::Vector3d(0.0, 0.0, p.z());
-          local.outward_normal = radial;
-        } else {
-          local.point = Eigen::Vector3d(p.x(), p.y(), half * axial.z());
-          local.outward_normal = axial;
-        }
-      } else {  // outside: the solid's nearest point is on its surface
-        local.point = std::min(rho, r) * radial + Eigen::Vector3d(0.0, 0.0, std::max(-half, std::min(half, p.z())));
-        const bool beyond_side = rho > r, beyond_cap = std::abs(p.z()) > half;
-        local.outward_normal = beyond_side && beyond_cap ? Eigen::Vector3d((p - local.point).normalized())
-                               : beyond_side            ? radial
-                                                        : axial;
-      }
-      break;
-    }
-    case ShapeType::Box: {
-      const Eigen::Vector3d half = 0.5 * shape.size;
-      if ((p.cwiseAbs().array() <= half.array()).all()) {  // inside: out through the nearest face
-        int axis = 0;
-        for (int i = 1; i < 3; ++i)
-          if (half(i) - std::abs(p(i)) < half(axis) - std::abs(p(axis))) axis = i;
-        const double sign = p(axis) >= 0.0 ? 1.0 : -1.0;
-        local.point = p;
-        local.point(axis) = sign * half(axis);
-        local.outward_normal = sign * Eigen::Vector3d::Unit(axis);
-      } else {
-        local.point = p.cwiseMax(-half).cwiseMin(half);
-        local.outward_normal = (p - local.point).normalized();
-      }
-      break;
-    }
-  }
-  return {shape.placement.act(local.point), R * local.outward_normal};
-}
-
 LinkSurface::LinkSurface(std::vector<CollisionShape> shapes, int samples, std::uint64_t seed) : shapes_(std::move(shapes)) {
   if (shapes_.empty()) return;
   if (samples < 1) throw std::invalid_argument("LinkSurface: samples = " + std::to_string(samples) + ", expected >= 1");
   std::vector<double> cumulative;
   for (size_t s = 0; s < shapes_.size(); ++s) {
-    const double a = surfaceArea(shapes_[s]);
+    const double a = shapes_[s].surfaceArea();
     if (!(std::isfinite(a) && a > 0.0))
       throw std::invalid_argument("LinkSurface: shape " + std::to_string(s) + " has area " + std::to_string(a) +
                                   " m², expected finite and > 0");
@@ -162,7 +97,7 @@ SurfacePoint LinkSurface::project(const Eigen::Vector3d& point) const {
   SurfacePoint best, best_any;
   double best_distance = std::numeric_limits<double>::infinity(), best_any_distance = best_distance;
   for (size_t s = 0; s < shapes_.size(); ++s) {
-    const SurfacePoint candidate = nearestSurfacePoint(shapes_[s], point);
+    const SurfacePoint candidate = shapes_[s].nearestSurfacePoint(point).surface;
     const double distance = (candidate.point - point).squaredNorm();
     if (distance < best_any_distance) {
       best_any_distance = distance;

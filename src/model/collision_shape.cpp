@@ -38,21 +38,66 @@ Eigen::Vector3d centredSupport(const CollisionShape& shape, const Eigen::Vector3
 
 }  // namespace
 
-double CollisionShape::signedDistance(const Eigen::Vector3d& point_in_parent) const {
-  const Eigen::Vector3d p = placement.rotation.transpose() * (point_in_parent - placement.translation);
+NearestSurfacePoint CollisionShape::nearestSurfacePoint(const Eigen::Vector3d& point_in_parent) const {
+  const Eigen::Matrix3d& R = placement.rotation;
+  const Eigen::Vector3d local = R.transpose() * (point_in_parent - placement.translation);
+  Eigen::Vector3d q = Eigen::Vector3d::Zero(), n = Eigen::Vector3d::UnitZ();  // shape frame
+  double signed_distance = 0.0;
   switch (type) {
-    case ShapeType::Sphere:
-      return p.norm() - radius;
+    case ShapeType::Sphere: {
+      const double r = local.norm();
+      n = r > 1e-12 ? Eigen::Vector3d(local / r) : Eigen::Vector3d::UnitZ();
+      q = radius * n;
+      signed_distance = r - radius;
+      break;
+    }
     case ShapeType::Cylinder: {
-      const Eigen::Vector2d d(p.head<2>().norm() - radius, std::abs(p.z()) - 0.5 * length);
-      return std::min(std::max(d.x(), d.y()), 0.0) + d.cwiseMax(0.0).norm();
+      const double h = 0.5 * length, rho = local.head<2>().norm();
+      const Eigen::Vector2d radial = rho > 1e-12 ? Eigen::Vector2d(local.head<2>() / rho) : Eigen::Vector2d::UnitX();
+      const bool outside_radially = rho > radius, outside_axially = std::abs(local.z()) > h;
+      if (outside_radially || outside_axially) {
+        q.head<2>() = outside_radially ? Eigen::Vector2d(radius * radial) : Eigen::Vector2d(local.head<2>());
+        q.z() = std::clamp(local.z(), -h, h);
+        const Eigen::Vector3d d = local - q;
+        signed_distance = d.norm();
+        if (signed_distance > 1e-12) {
+          n = d / signed_distance;
+        } else if (outside_axially) {  // too near for the segment to have a direction: the face's
+          n = (local.z() >= 0.0 ? 1.0 : -1.0) * Eigen::Vector3d::UnitZ();
+        } else {
+          n << radial, 0.0;
+        }
+      } else if (radius - rho < h - std::abs(local.z())) {  // leaves through the side
+        q << radius * radial, local.z();
+        n << radial, 0.0;
+        signed_distance = rho - radius;
+      } else {  // leaves through a cap
+        const double s = local.z() >= 0.0 ? 1.0 : -1.0;
+        q << local.x(), local.y(), s * h;
+        n = s * Eigen::Vector3d::UnitZ();
+        signed_distance = std::abs(local.z()) - h;
+      }
+      break;
     }
     case ShapeType::Box: {
-      const Eigen::Vector3d d = p.cwiseAbs() - 0.5 * size;
-      return std::min(d.maxCoeff(), 0.0) + d.cwiseMax(0.0).norm();
+      const Eigen::Vector3d half = 0.5 * size;
+      q = local.cwiseMax(-half).cwiseMin(half);
+      const Eigen::Vector3d d = local - q;
+      if (d.squaredNorm() > 0.0) {
+        signed_distance = d.norm();
+        n = d / signed_distance;
+      } else {
+        Eigen::Index axis;
+        (half - local.cwiseAbs()).minCoeff(&axis);
+        const double s = local(axis) >= 0.0 ? 1.0 : -1.0;
+        q(axis) = s * half(axis);
+        n = s * Eigen::Vector3d::Unit(axis);
+        signed_distance = std::abs(local(axis)) - half(axis);
+      }
+      break;
     }
   }
-  return 0.0;
+  return {{placement.act(q), R * n}, signed_distance};
 }
 
 Eigen::Vector3d CollisionShape::support(const Eigen::Vector3d& direction, SupportTie tie) const {
@@ -75,6 +120,16 @@ Eigen::Vector3d CollisionShape::support(const Eigen::Vector3d& direction, Suppor
       s << radius, 0.0, half_length * sign(local.z());
   }
   return center + rotation * s;
+}
+
+double CollisionShape::surfaceArea() const {
+  constexpr double kPi = 3.14159265358979323846;
+  switch (type) {
+    case ShapeType::Sphere: return 4.0 * kPi * radius * radius;
+    case ShapeType::Cylinder: return 2.0 * kPi * radius * (length + radius);
+    case ShapeType::Box: return 2.0 * (size.x() * size.y() + size.y() * size.z() + size.z() * size.x());
+  }
+  return 0.0;
 }
 
 double CollisionShape::boundingRadius() const {

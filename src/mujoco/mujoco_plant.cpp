@@ -223,11 +223,7 @@ std::mutex& loadMutex() {
 struct MujocoPlant::State {
   State(const Model& m, Environment e, std::vector<HumanHand> h, const MujocoPlantSettings& s)
       : model(m), settings(s), environment(std::move(e)), hands(std::move(h)), kinematics(model),
-        channel(model, [&] {
-          ContactFeedbackChannelSettings c = s.feedback;
-          c.update_period = s.control_period;
-          return c;
-        }()) {}
+        channel(model, s.plant.channelSettings()) {}
 
   Model model;
   MujocoPlantSettings settings;
@@ -321,7 +317,7 @@ void MujocoPlant::State::placeHands(double t) {
 }
 
 void MujocoPlant::State::applyModelErrors() {
-  const ModelErrors& e = settings.model_errors;
+  const ModelErrors& e = settings.plant.model_errors;
   for (int i = 0; i < model.nv(); ++i) {
     const int dof = dof_address[static_cast<size_t>(i)];
     m->dof_damping[dof] = e.joint_damping.size() ? e.joint_damping(i) : 0.0;
@@ -458,17 +454,12 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
   State& s = *state_;
   const int n = model.nq();
   const MujocoPlantSettings& c = s.settings;
-  if (!(std::isfinite(c.control_period) && c.control_period > 0.0))
-    throw std::invalid_argument("MujocoPlantSettings: control_period = " + std::to_string(c.control_period) +
-                                ", expected finite and > 0 s");
-  if (c.sub_steps < 1)
-    throw std::invalid_argument("MujocoPlantSettings: sub_steps = " + std::to_string(c.sub_steps) + ", expected >= 1");
+  c.plant.validate(model, "MujocoPlantSettings.plant");
   if (!(c.impedance >= MujocoPlantSettings::kMinimumImpedance && c.impedance <= MujocoPlantSettings::kMaximumImpedance))
     throw std::invalid_argument("MujocoPlantSettings: impedance = " + number(c.impedance) + ", expected in [" +
                                 number(MujocoPlantSettings::kMinimumImpedance) + ", " +
                                 number(MujocoPlantSettings::kMaximumImpedance) + "]");
   if (n > 30) throw std::invalid_argument("MujocoPlant: " + std::to_string(n) + " links, at most 30 (one contact bit each)");
-  c.model_errors.validate(model, "MujocoPlantSettings.model_errors");
   for (const Obstacle& o : s.environment.obstacles()) o.material.validate("obstacle '" + o.name + "'");
   for (size_t h = 0; h < s.hands.size(); ++h) {
     if (s.hands[h].link() > n)
@@ -539,7 +530,7 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
 
   // The options: cfmpc's gravity and step; elliptic cones, so that a contact's normal row is the
   // one whose stiffness mujocoContactParameters sets (a pyramid spreads it over its edges).
-  m->opt.timestep = c.control_period / c.sub_steps;
+  m->opt.timestep = c.plant.subStep();
   m->opt.cone = mjCONE_ELLIPTIC;
   m->opt.integrator = mjINT_EULER;
   for (int i = 0; i < 3; ++i) m->opt.gravity[i] = model.gravity()(i);
@@ -616,11 +607,11 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
 
   bool failed = false;
   s.report.joint_torque.setZero();
-  for (int k = 0; k < s.settings.sub_steps && !failed; ++k) {
+  for (int k = 0; k < s.settings.plant.sub_steps && !failed; ++k) {
     s.placeHands(d->time);
     for (int i = 0; i < n; ++i) d->qfrc_applied[s.dof_address[static_cast<size_t>(i)]] = s.report.applied_torque(i);
     mj_step(m, d);
-    s.addJointTorque(1.0 / s.settings.sub_steps);
+    s.addJointTorque(1.0 / s.settings.plant.sub_steps);
     failed = !s.stateIsFinite() || s.badWarnings() != bad_before;
     for (int i = 0; i < n; ++i) {
       const double qi = d->qpos[s.qpos_address[static_cast<size_t>(i)]];
@@ -636,7 +627,7 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
     s.report.status = s.result.status = PlantStatus::DynamicsFailed;
   } else {
     s.report.status = s.result.status = PlantStatus::Ok;
-    d->time = s.saved_time + s.settings.control_period;  // not the sum of the sub-steps, which rounds
+    d->time = s.saved_time + s.settings.plant.control_period;  // not the sum of the sub-steps, which rounds
   }
   s.report.any_beyond_limit = s.report.beyond_limit.any();
   // mj_step leaves the contacts of the step's start: the forces of the state reached (or restored)
@@ -649,13 +640,12 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
 
 const PlantStep& MujocoPlant::last() const { return state_->result; }
 const Model& MujocoPlant::model() const { return state_->model; }
-double MujocoPlant::controlPeriod() const { return state_->settings.control_period; }
+double MujocoPlant::controlPeriod() const { return state_->settings.plant.control_period; }
 const MujocoPlantSettings& MujocoPlant::settings() const { return state_->settings; }
 const Environment& MujocoPlant::environment() const { return state_->environment; }
 const std::vector<HumanHand>& MujocoPlant::hands() const { return state_->hands; }
 const mjModel_* MujocoPlant::mujocoModel() const { return state_->m.get(); }
 const mjData_* MujocoPlant::mujocoData() const { return state_->d.get(); }
 int MujocoPlant::bodyOfLink(int k) const { return state_->body_of_link.at(static_cast<size_t>(k)); }
-double MujocoPlant::inverseWeightOfLink(int k) const { return state_->m->body_invweight0[2 * bodyOfLink(k)]; }
 
 }  // namespace cfmpc

@@ -18,6 +18,7 @@
 
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/model/urdf.hpp"
+#include "cfmpc/sim/simulator.hpp"
 
 namespace cfmpc {
 namespace {
@@ -28,7 +29,6 @@ namespace {
 constexpr double kMaxDuration = 3600.0;  // [s]
 constexpr int kMaxHorizon = 1000;
 constexpr int kMaxSolverIterations = 1000;
-constexpr int kMaxSubSteps = 1000;
 
 // A bound as a message shows it: 0.01, not 0.010000.
 std::string shortNumber(double value) {
@@ -318,8 +318,8 @@ MotionWeights readWeights(const Field& f) {
 }
 
 // `stiffness: mujoco_default` is MuJoCo's own rigid contact (ContactMaterial::engine_default); a
-// material that names no friction_coefficient takes `default_friction`, the engine's.
-ContactMaterial readMaterial(const Field& f, double default_friction) {
+// material that names no friction_coefficient is frictionless on every engine.
+ContactMaterial readMaterial(const Field& f) {
   f.expectMap({"stiffness", "damping", "friction_coefficient", "friction_regularization_velocity"});
   ContactMaterial m;
   const Field stiffness = f["stiffness"];
@@ -330,7 +330,7 @@ ContactMaterial readMaterial(const Field& f, double default_friction) {
     m.stiffness = stiffness.positive(" N/m, or mujoco_default");
   }
   if (f.has("damping")) m.damping = f["damping"].nonNegative(" N s/m");
-  m.friction_coefficient = f.has("friction_coefficient") ? f["friction_coefficient"].nonNegative("") : default_friction;
+  if (f.has("friction_coefficient")) m.friction_coefficient = f["friction_coefficient"].nonNegative("");
   if (f.has("friction_regularization_velocity"))
     m.friction_regularization_velocity = f["friction_regularization_velocity"].positive(" m/s");
   return m;
@@ -549,10 +549,10 @@ void readReference(const Field& f, const Model& model, Scenario& s) {
 // An obstacle's `type` in a file; a box and a sphere are both Obstacle::Kind::Solid.
 enum class ObstacleType { Plane, Box, Sphere };
 
-Obstacle readObstacle(const Field& f, double default_friction) {
+Obstacle readObstacle(const Field& f) {
   f.expectMap({"name", "type", "center", "point", "normal", "half_extents", "rpy", "radius", "material"});
   const std::string name = f["name"].text("a name");
-  const ContactMaterial material = readMaterial(f["material"], default_friction);
+  const ContactMaterial material = readMaterial(f["material"]);
   switch (f["type"].choice<ObstacleType>({{"plane", ObstacleType::Plane}, {"box", ObstacleType::Box}, {"sphere", ObstacleType::Sphere}})) {
     case ObstacleType::Plane: {
       const Eigen::Vector3d normal = f["normal"].vector3();
@@ -571,12 +571,12 @@ Obstacle readObstacle(const Field& f, double default_friction) {
   f.fail("an obstacle");
 }
 
-ScenarioHand readHand(const Field& f, const Model& model, double default_friction) {
+ScenarioHand readHand(const Field& f, const Model& model) {
   f.expectMap({"link", "radius", "material", "interpolation", "path"});
   ScenarioHand h;
   h.link = readLink(f["link"], model);
   h.radius = f["radius"].positive(" m");
-  h.material = readMaterial(f["material"], default_friction);
+  h.material = readMaterial(f["material"]);
   if (f.has("interpolation"))
     h.interpolation = f["interpolation"].choice<HandInterpolation>({{"smooth", HandInterpolation::Smooth}, {"linear", HandInterpolation::Linear}});
   double previous = -std::numeric_limits<double>::infinity();
@@ -620,8 +620,8 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
   p.expectMap({"engine", "sub_steps", "joint_damping", "armature", "friction_loss", "mass_scale", "payload", "mujoco"});
   const int n = model.nv();
   if (p.has("engine")) s.plant_engine = p["engine"].choice<PlantEngine>({{"builtin", PlantEngine::Builtin}, {"mujoco", PlantEngine::Mujoco}});
-  if (p.has("sub_steps")) s.simulator.plant.sub_steps = p["sub_steps"].integerIn(1, kMaxSubSteps);
-  ModelErrors& e = s.model_errors;
+  if (p.has("sub_steps")) s.plant.sub_steps = p["sub_steps"].integerIn(1, PlantSettings::kMaximumSubSteps);
+  ModelErrors& e = s.plant.model_errors;
   if (p.has("joint_damping")) e.joint_damping = p["joint_damping"].jointValues(n, " N m s/rad");
   if (p.has("armature")) e.armature = p["armature"].jointValues(n, " kg m^2");
   if (p.has("friction_loss")) e.friction_loss = p["friction_loss"].jointValues(n, " N m");
@@ -680,14 +680,14 @@ Scenario convert(const Field& root, const std::string& file) {
   if (root.has("feedback")) {
     const Field f = root["feedback"];
     f.expectMap({"mode", "single_contact", "multiple_contacts", "proprioceptive", "seed"});
-    ContactFeedbackChannelSettings& c = s.simulator.feedback;
+    ContactFeedbackChannelSettings& c = s.plant.feedback;
     if (f.has("mode"))
       c.mode = f["mode"].choice<FeedbackMode>({{"estimator", FeedbackMode::Estimator},
                                                {"ground_truth", FeedbackMode::GroundTruth},
                                                {"proprioceptive", FeedbackMode::Proprioceptive}});
     if (f.has("single_contact")) c.single_contact = readEstimator(f["single_contact"], c.single_contact);
     if (f.has("multiple_contacts")) c.multiple_contacts = readEstimator(f["multiple_contacts"], c.multiple_contacts);
-    if (f.has("proprioceptive")) readProprioceptive(f["proprioceptive"], n, s.simulator.plant.control_period, c.proprioceptive);
+    if (f.has("proprioceptive")) readProprioceptive(f["proprioceptive"], n, s.plant.control_period, c.proprioceptive);
     if (f.has("seed")) {
       const int seed = f["seed"].integer("an integer >= 0");
       if (seed < 0) f["seed"].fail("an integer >= 0");
@@ -697,27 +697,27 @@ Scenario convert(const Field& root, const std::string& file) {
   if (root.has("plant")) readPlant(root["plant"], model, s);
   // After the plant: on the built-in one each material must be stable at its sub-step (the
   // simulator's check, here with the key); MuJoCo's contacts are its own (mujoco_plant_settings.hpp).
-  const double sub_step = s.simulator.plant.control_period / s.simulator.plant.sub_steps;
+  SimulatorSettings builtin;
+  builtin.plant = s.plant;
   const auto stable = [&](const Field& material, const ContactMaterial& m, const std::string& owner) {
     if (s.plant_engine != PlantEngine::Builtin) return;
     try {
-      checkContactStability(m, owner, sub_step, s.simulator);
+      checkContactStability(m, owner, builtin.plant.subStep(), builtin);
     } catch (const std::invalid_argument& e) {
       material.fail(std::string("a material the plant's sub-step integrates (") + e.what() + ")");
     }
   };
-  const double default_friction = s.plant_engine == PlantEngine::Mujoco ? 1.0 : 0.0;
   if (root.has("world")) {
     const Field w = root["world"];
     w.expectMap({"obstacles", "hands"});
     if (w.has("obstacles"))
       for (const Field& o : w["obstacles"].items("a list of obstacles")) {
-        s.obstacles.push_back(readObstacle(o, default_friction));
+        s.obstacles.push_back(readObstacle(o));
         stable(o["material"], s.obstacles.back().material, "obstacle '" + s.obstacles.back().name + "'");
       }
     if (w.has("hands"))
       for (const Field& h : w["hands"].items("a list of hands")) {
-        s.hands.push_back(readHand(h, model, default_friction));
+        s.hands.push_back(readHand(h, model));
         stable(h["material"], s.hands.back().material, "human hand " + std::to_string(s.hands.size() - 1));
       }
   }

@@ -12,7 +12,7 @@ ScenarioMetrics::ScenarioMetrics(const Scenario& scenario, const Model& model, l
     : windows_(scenario.phases),
       body_(static_cast<size_t>(model.nq()) + 1, false),
       phases_(scenario.phases.size()),
-      control_period_(scenario.simulator.plant.control_period),
+      control_period_(scenario.plant.control_period),
       truly_in_contact_(static_cast<size_t>(model.nq()) + 1, 0),
       falsely_reported_(static_cast<size_t>(model.nq()) + 1, 0),
       onset_time_(static_cast<size_t>(model.nq()) + 1, std::numeric_limits<double>::quiet_NaN()) {
@@ -20,7 +20,7 @@ ScenarioMetrics::ScenarioMetrics(const Scenario& scenario, const Model& model, l
   running_.contact_feedback = scenario.controller.use_contact_feedback;
   running_.update_mode = toString(scenario.update_mode);
   running_.plant = toString(scenario.plant_engine);
-  running_.feedback_mode = toString(scenario.simulator.feedback.mode);
+  running_.feedback_mode = toString(scenario.plant.feedback.mode);
   for (int k : scenario.body_links) body_[static_cast<size_t>(k)] = true;
   solve_times_.reserve(static_cast<size_t>(std::max(0L, periods)));
 }

@@ -32,11 +32,8 @@ std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
   if (scenario.plant_engine == PlantEngine::Mujoco) {
 #ifdef CFMPC_HAVE_MUJOCO
     MujocoPlantSettings settings;
-    settings.control_period = scenario.simulator.plant.control_period;
-    settings.sub_steps = scenario.simulator.plant.sub_steps;
+    settings.plant = scenario.plant;
     settings.impedance = scenario.mujoco_impedance;
-    settings.model_errors = scenario.model_errors;
-    settings.feedback = scenario.simulator.feedback;
     return std::make_unique<MujocoPlant>(model, scenario.model_path, Environment(scenario.obstacles), std::move(hands),
                                          settings);
 #else
@@ -44,8 +41,8 @@ std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
                                 "(install libmujoco-dev and configure again)");
 #endif
   }
-  SimulatorSettings settings = scenario.simulator;
-  settings.model_errors = scenario.model_errors;
+  SimulatorSettings settings;
+  settings.plant = scenario.plant;
   return std::make_unique<Simulator>(model, Environment(scenario.obstacles), std::move(hands), settings);
 }
 

@@ -11,37 +11,52 @@
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/model/effort_limits.hpp"
+#include "cfmpc/sim/model_errors.hpp"
 
 namespace cfmpc {
 
-RigidBodyPlant::RigidBodyPlant(const Model& model, const RigidBodyPlantSettings& settings)
-    : model_(model), settings_(settings), data_(model_), energy_data_(model_) {
+namespace {
+
+// The arm as the plant integrates it; throws on the errors it cannot model.
+Model truthOf(const Model& model, const PlantSettings& settings) {
+  settings.validate(model, "PlantSettings");
+  const ModelErrors& e = settings.model_errors;
+  const auto unmodelled = [](const Eigen::VectorXd& values, const char* name) {
+    if ((values.array() > 0.0).any())
+      throw std::invalid_argument(std::string("PlantSettings.model_errors: ") + name +
+                                  " is not modelled by the built-in plant (the MuJoCo plant models it); expected none or 0");
+  };
+  unmodelled(e.armature, "armature");
+  unmodelled(e.friction_loss, "friction_loss");
+  return e.hasMassErrors() ? withMassErrors(model, e) : model;
+}
+
+}  // namespace
+
+RigidBodyPlant::RigidBodyPlant(const Model& model, const PlantSettings& settings, const JointStops& stops)
+    : model_(truthOf(model, settings)), settings_(settings), stops_(stops), data_(model_), energy_data_(model_) {
   const int nv = model_.nv();
-  if (!(std::isfinite(settings_.control_period) && settings_.control_period > 0.0))
-    throw std::invalid_argument("RigidBodyPlantSettings: control_period = " + std::to_string(settings_.control_period) +
-                                ", expected finite and > 0 s");
-  if (settings_.sub_steps < 1)
-    throw std::invalid_argument("RigidBodyPlantSettings: sub_steps = " + std::to_string(settings_.sub_steps) + ", expected >= 1");
-  sub_step_ = settings_.control_period / settings_.sub_steps;
+  sub_step_ = settings_.subStep();
   const auto check = [&](Eigen::VectorXd& values, const char* name, const Eigen::VectorXd& fallback) {
     if (values.size() == 0) values = fallback;
     if (values.size() != nv)
-      throw std::invalid_argument(std::string("RigidBodyPlantSettings: ") + name + " has size " + std::to_string(values.size()) +
+      throw std::invalid_argument(std::string("JointStops: ") + name + " has size " + std::to_string(values.size()) +
                                   ", expected " + std::to_string(nv) + " (one per joint) or 0 for the default");
     for (int i = 0; i < nv; ++i)
       if (!(std::isfinite(values(i)) && values(i) >= 0.0))
-        throw std::invalid_argument(std::string("RigidBodyPlantSettings: ") + name + "(" + std::to_string(i) + ") = " +
+        throw std::invalid_argument(std::string("JointStops: ") + name + "(" + std::to_string(i) + ") = " +
                                     std::to_string(values(i)) + " for joint '" + model_.joint(i + 1).name +
                                     "', expected finite and >= 0");
   };
-  check(settings_.joint_damping, "joint_damping", Eigen::VectorXd::Zero(nv));
+  const Eigen::VectorXd& damping = settings_.model_errors.joint_damping;
+  joint_damping_ = damping.size() ? damping : Eigen::VectorXd::Zero(nv);
   Eigen::VectorXd default_stiffness(nv);
   for (int i = 0; i < nv; ++i) {
     const double effort = model_.effortLimit()(i);
     default_stiffness(i) = std::isfinite(effort) ? effort / 0.02 : 5.0e3;
   }
-  check(settings_.joint_limit_stiffness, "joint_limit_stiffness", default_stiffness);
-  check(settings_.joint_limit_damping, "joint_limit_damping", settings_.joint_limit_stiffness * 0.5e-3);
+  check(stops_.stiffness, "stiffness", default_stiffness);
+  check(stops_.damping, "damping", stops_.stiffness * 0.5e-3);
   q_ = Eigen::VectorXd::Zero(model_.nq());
   v_ = Eigen::VectorXd::Zero(nv);
   torque_ = Eigen::VectorXd::Zero(nv);
@@ -72,7 +87,7 @@ const Eigen::VectorXd& RigidBodyPlant::limitTorque(const Eigen::Ref<const Eigen:
                                                    const Eigen::Ref<const Eigen::VectorXd>& v) {
   // One revolute joint per degree of freedom: q(i), v(i) and τ(i) are joint i's.
   for (int i = 0; i < model_.nv(); ++i) {
-    const double k = settings_.joint_limit_stiffness(i), d = settings_.joint_limit_damping(i);
+    const double k = stops_.stiffness(i), d = stops_.damping(i);
     const double above = q(i) - model_.positionUpper()(i), below = model_.positionLower()(i) - q(i);
     if (above > 0.0)
       limit_torque_(i) = -std::max(0.0, k * above + d * v(i));
@@ -101,7 +116,7 @@ const PlantReport& RigidBodyPlant::step(const Eigen::Ref<const Eigen::VectorXd>&
   for (int s = 0; s < settings_.sub_steps; ++s) {
     // data_ holds the kinematics at (q, v) here: from reset() or the end of the previous sub-step.
     const PointForces forces = external ? external->evaluate(time_, data_) : PointForces{};
-    torque_ = report_.applied_torque - settings_.joint_damping.cwiseProduct(v_) + limitTorque(q_, v_);
+    torque_ = report_.applied_torque - joint_damping_.cwiseProduct(v_) + limitTorque(q_, v_);
     report_.joint_torque += torque_ / static_cast<double>(settings_.sub_steps);
     for (int i = 0; i < model_.nq(); ++i) {
       if (q_(i) > model_.positionUpper()(i) || q_(i) < model_.positionLower()(i)) {
@@ -132,7 +147,7 @@ double RigidBodyPlant::energy() {
   double springs = 0.0;
   for (int i = 0; i < model_.nq(); ++i) {
     const double past = std::max({0.0, q_(i) - model_.positionUpper()(i), model_.positionLower()(i) - q_(i)});
-    springs += 0.5 * settings_.joint_limit_stiffness(i) * past * past;
+    springs += 0.5 * stops_.stiffness(i) * past * past;
   }
   return 0.5 * v_.dot(energy_data_.M * v_) + potential + springs;
 }

@@ -10,36 +10,6 @@
 #include "cfmpc/sim/step_stability.hpp"
 
 namespace cfmpc {
-namespace {
-
-// The arm integrator's settings with the model errors' damping; throws on errors it cannot model.
-RigidBodyPlantSettings plantSettingsFor(const Model& model, const SimulatorSettings& settings) {
-  const ModelErrors& e = settings.model_errors;
-  e.validate(model, "SimulatorSettings.model_errors");
-  const auto unmodelled = [](const Eigen::VectorXd& values, const char* name) {
-    if ((values.array() > 0.0).any())
-      throw std::invalid_argument(std::string("SimulatorSettings.model_errors: ") + name +
-                                  " is not modelled by the built-in plant (the MuJoCo plant models it); expected none or 0");
-  };
-  unmodelled(e.armature, "armature");
-  unmodelled(e.friction_loss, "friction_loss");
-  RigidBodyPlantSettings s = settings.plant;
-  if (e.joint_damping.size() != 0) s.joint_damping = e.joint_damping;
-  return s;
-}
-
-Model truthOf(const Model& model, const SimulatorSettings& settings) {
-  return settings.model_errors.hasMassErrors() ? withMassErrors(model, settings.model_errors) : model;
-}
-
-ContactFeedbackChannelSettings channelSettingsFor(const SimulatorSettings& settings) {
-  ContactFeedbackChannelSettings s = settings.feedback;
-  s.update_period = settings.plant.control_period;
-  return s;
-}
-
-}  // namespace
-
 void checkContactStability(const ContactMaterial& material, const std::string& where, double sub_step,
                            const SimulatorSettings& settings) {
   if (material.engine_default)
@@ -58,7 +28,7 @@ void checkContactStability(const ContactMaterial& material, const std::string& w
                                 " N s/m is stable on " + g(settings.smallest_effective_mass) +
                                 " kg only for sub-steps up to " + g(bound * 1e3) + " ms; the plant's sub-step " +
                                 g(sub_step * 1e3) + " ms exceeds that over the margin " + g(settings.stability_margin) +
-                                ": raise the plant's sub-steps per control period (RigidBodyPlantSettings::sub_steps, plant.sub_steps "
+                                ": raise the plant's sub-steps per control period (PlantSettings::sub_steps, plant.sub_steps "
                                 "in a scenario) to at least " + g(needed) + ", or soften the contact");
   }
 }
@@ -67,11 +37,11 @@ Simulator::Simulator(const Model& model, Environment environment, std::vector<Hu
                      const SimulatorSettings& settings)
     : settings_(settings),
       model_(model),
-      plant_(truthOf(model, settings), plantSettingsFor(model, settings)),
+      plant_(model, settings.plant, settings.joint_stops),
       environment_(std::move(environment)),
       hands_(std::move(hands)),
       contacts_(model),
-      channel_(model, channelSettingsFor(settings)) {
+      channel_(model, settings.plant.channelSettings()) {
   if (!(std::isfinite(settings_.smallest_effective_mass) && settings_.smallest_effective_mass > 0.0))
     throw std::invalid_argument("SimulatorSettings: smallest_effective_mass = " +
                                 std::to_string(settings_.smallest_effective_mass) + ", expected finite and > 0 kg");

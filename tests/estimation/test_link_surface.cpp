@@ -1,5 +1,6 @@
-// LinkSurface and nearestSurfacePoint (estimation/link_surface.hpp): samples on the union of a
-// link's shapes and spread by area, nearest points against closed forms, projection, bad input.
+// LinkSurface (estimation/link_surface.hpp): samples on the union of a link's shapes and spread by
+// area, projection onto the exposed surface, bad input. The shapes' own geometry (nearest points,
+// signed distance) is tested in tests/model/test_collision_shape.cpp.
 
 #include "cfmpc/estimation/link_surface.hpp"
 
@@ -73,7 +74,7 @@ TEST(LinkSurface, LwrSamplesLieOnTheUnionSurface) {
     EXPECT_EQ(surface.samples().size(), 1500u) << "link " << k;
     expectSamplesOnUnion(surface, "link " + std::to_string(k));
     double area = 0.0;
-    for (const CollisionShape& s : model.link(k).collision_shapes) area += surfaceArea(s);
+    for (const CollisionShape& s : model.link(k).collision_shapes) area += s.surfaceArea();
     EXPECT_DOUBLE_EQ(surface.area(), area) << "link " << k;
   }
 }
@@ -198,77 +199,6 @@ TEST(LinkSurface, CapsuleSamplesSpreadByExposedArea) {
   EXPECT_EQ(on_caps, 0);  // a cap is inside its sphere
   const double p = 4.0 * kPi * r * r / (4.0 * kPi * r * r + 2.0 * kPi * r * length);
   EXPECT_NEAR(static_cast<double>(on_spheres) / n, p, binomialTolerance(p, n)) << on_spheres;
-}
-
-// nearestSurfacePoint: on the surface, at |signedDistance| from the point, the normal along the
-// segment (outward: from the surface to an outside point, from an inside point to the surface).
-// Tolerances 1e-12 m: closed forms in doubles on lengths ~0.1 m.
-void expectNearest(const CollisionShape& shape, const Eigen::Vector3d& local_point, const Eigen::Vector3d& local_expected,
-                   const Eigen::Vector3d& local_normal, const std::string& what) {
-  const Eigen::Vector3d p = shape.placement.act(local_point);
-  const SurfacePoint s = nearestSurfacePoint(shape, p);
-  EXPECT_LT((s.point - shape.placement.act(local_expected)).norm(), 1e-12) << what << ": " << s.point.transpose();
-  EXPECT_LT((s.outward_normal - shape.placement.rotation * local_normal.normalized()).norm(), 1e-12)
-      << what << ": " << s.outward_normal.transpose();
-  EXPECT_NEAR((s.point - p).norm(), std::abs(shape.signedDistance(p)), 1e-12) << what;
-  EXPECT_NEAR(shape.signedDistance(s.point), 0.0, 1e-12) << what;
-}
-
-TEST(NearestSurfacePoint, SphereClosedForm) {
-  const CollisionShape sphere = CollisionShape::sphere(0.07, tilted({0.1, -0.2, 0.3}));
-  const Eigen::Vector3d u = Eigen::Vector3d(0.3, -0.4, 1.2).normalized();
-  expectNearest(sphere, 0.25 * u, 0.07 * u, u, "outside");
-  expectNearest(sphere, 0.02 * u, 0.07 * u, u, "inside");
-}
-
-TEST(NearestSurfacePoint, CylinderClosedForm) {
-  const CollisionShape cylinder = CollisionShape::cylinder(0.05, 0.2, tilted({-0.1, 0.0, 0.2}));
-  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), z = Eigen::Vector3d::UnitZ();
-  expectNearest(cylinder, {0.08, 0.0, 0.03}, {0.05, 0.0, 0.03}, x, "outside the side");
-  expectNearest(cylinder, {0.0, 0.06, 0.03}, {0.0, 0.05, 0.03}, Eigen::Vector3d::UnitY(), "outside the side, along y");
-  expectNearest(cylinder, {0.02, 0.01, 0.15}, {0.02, 0.01, 0.1}, z, "beyond the top cap");
-  expectNearest(cylinder, {0.02, 0.01, -0.13}, {0.02, 0.01, -0.1}, -z, "beyond the bottom cap");
-  expectNearest(cylinder, {0.08, 0.0, 0.14}, {0.05, 0.0, 0.1}, {0.03, 0.0, 0.04}, "beyond the rim");
-  expectNearest(cylinder, {0.04, 0.0, 0.0}, {0.05, 0.0, 0.0}, x, "inside, nearer the side");
-  expectNearest(cylinder, {0.0, 0.01, -0.095}, {0.0, 0.01, -0.1}, -z, "inside, nearer the bottom cap");
-}
-
-TEST(NearestSurfacePoint, BoxClosedForm) {
-  const CollisionShape box = CollisionShape::box(Eigen::Vector3d(0.2, 0.1, 0.4), tilted({0.0, 0.1, 0.0}));
-  expectNearest(box, {0.02, 0.04, 0.0}, {0.02, 0.05, 0.0}, Eigen::Vector3d::UnitY(), "inside, nearest the +y face");
-  expectNearest(box, {-0.09, 0.0, 0.05}, {-0.1, 0.0, 0.05}, -Eigen::Vector3d::UnitX(), "inside, nearest the -x face");
-  expectNearest(box, {0.0, 0.0, -0.3}, {0.0, 0.0, -0.2}, -Eigen::Vector3d::UnitZ(), "outside the -z face");
-  expectNearest(box, {0.15, 0.1, 0.25}, {0.1, 0.05, 0.2}, {0.05, 0.05, 0.05}, "outside the corner");
-  expectNearest(box, {0.15, 0.0, 0.25}, {0.1, 0.0, 0.2}, {0.05, 0.0, 0.05}, "outside an edge");
-}
-
-// The same properties at random points in and around each kind of shape (fixed seed): the
-// nearest point is on the surface at |signedDistance|, and the normal is the unit vector along the
-// segment, pointing out. (Points within 1e-6 m of the surface are skipped: there the segment's
-// direction is ill-defined relative to the tolerance.)
-TEST(NearestSurfacePoint, RandomPointsMatchSignedDistance) {
-  const std::vector<CollisionShape> shapes = {CollisionShape::sphere(0.07, tilted({0.1, 0.0, 0.0})),
-                                              CollisionShape::cylinder(0.05, 0.2, tilted({0.0, 0.1, 0.0})),
-                                              CollisionShape::box(Eigen::Vector3d(0.2, 0.1, 0.4), tilted({0.0, 0.0, 0.1}))};
-  std::mt19937_64 random(17);
-  std::uniform_real_distribution<double> uniform(-0.3, 0.3);
-  int inside = 0, outside = 0;
-  for (size_t s = 0; s < shapes.size(); ++s) {
-    for (int trial = 0; trial < 2000; ++trial) {
-      const Eigen::Vector3d p = shapes[s].placement.translation + Eigen::Vector3d(uniform(random), uniform(random), uniform(random));
-      const double sd = shapes[s].signedDistance(p);
-      if (std::abs(sd) < 1e-6) continue;
-      (sd < 0.0 ? inside : outside)++;
-      const SurfacePoint n = nearestSurfacePoint(shapes[s], p);
-      ASSERT_NEAR((n.point - p).norm(), std::abs(sd), 1e-12) << "shape " << s << " p " << p.transpose();
-      ASSERT_NEAR(shapes[s].signedDistance(n.point), 0.0, 1e-12) << "shape " << s << " p " << p.transpose();
-      const Eigen::Vector3d along = (sd > 0.0 ? Eigen::Vector3d(p - n.point) : Eigen::Vector3d(n.point - p)).normalized();
-      // 1e-9: the direction of a segment ≥ 1e-6 m long from points known to ~1e-16 m.
-      ASSERT_LT((n.outward_normal - along).norm(), 1e-9) << "shape " << s << " p " << p.transpose();
-    }
-  }
-  EXPECT_GT(inside, 100);  // both sides were exercised
-  EXPECT_GT(outside, 1000);
 }
 
 // LinkSurface::project on the capsule: a point near the side goes to the side; a point just beyond

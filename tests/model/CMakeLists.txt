@@ -1,1 +1,2 @@
 cfmpc_add_test(test_model_urdf test_urdf.cpp)
+cfmpc_add_test(test_model_collision_shape test_collision_shape.cpp)

@@ -248,7 +248,7 @@ ClosedLoop runClosedLoop(const RealTimeRunnerSettings& settings) {
   const int n = model.nv();
   std::vector<HumanHand> hands;
   for (const ScenarioHand& h : f.scenario.hands) hands.emplace_back(model, h.link, h.radius, h.material, h.path, h.interpolation);
-  Simulator simulator(model, Environment(f.scenario.obstacles), hands, f.scenario.simulator);
+  Simulator simulator(model, Environment(f.scenario.obstacles), hands, SimulatorSettings{f.scenario.plant});
   simulator.reset(f.scenario.initial_q, f.scenario.initial_v);
 
   struct Sensed {
@@ -266,7 +266,7 @@ ClosedLoop runClosedLoop(const RealTimeRunnerSettings& settings) {
   });
 
   ClosedLoop out;
-  const double period = f.scenario.simulator.plant.control_period;
+  const double period = f.scenario.plant.control_period;
   const long ticks = std::lround(f.scenario.duration / period);
   Eigen::VectorXd x(2 * n), torque(n);
   const PlantStep* step = &simulator.last();

@@ -45,7 +45,7 @@ Balance balance(const MujocoPlantSettings& settings) {
   std::mt19937 random(5);
   std::uniform_real_distribution<double> offset(-0.3, 0.3), speed(0.5, 1.5), torque(-10.0, 10.0);
   std::bernoulli_distribution sign;
-  const double period = plant.controlPeriod(), h = period / settings.sub_steps;
+  const double period = plant.controlPeriod(), h = period / settings.plant.sub_steps;
   Balance b;
   Eigen::VectorXd beta0(7), beta1(7), coriolis(7);
   for (int s = 0; s < kStates; ++s) {
@@ -74,10 +74,10 @@ Balance balance(const MujocoPlantSettings& settings) {
     b.worst = b.worst.max((rate - step.report->joint_torque - mean_beta).cwiseAbs().array());
     b.worst_command = b.worst_command.max((rate - command - mean_beta).cwiseAbs().array());
     const Eigen::ArrayXd acceleration = ((v1 - v0) / period).cwiseAbs().array();
-    if (settings.model_errors.joint_damping.size())
-      b.worst_damping_step = b.worst_damping_step.max(h * settings.model_errors.joint_damping.array() * acceleration);
-    if (settings.model_errors.armature.size())
-      b.least_armature = b.least_armature.min(settings.model_errors.armature.array() * acceleration);
+    if (settings.plant.model_errors.joint_damping.size())
+      b.worst_damping_step = b.worst_damping_step.max(h * settings.plant.model_errors.joint_damping.array() * acceleration);
+    if (settings.plant.model_errors.armature.size())
+      b.least_armature = b.least_armature.min(settings.plant.model_errors.armature.array() * acceleration);
   }
   return b;
 }
@@ -94,12 +94,12 @@ std::string show(const Eigen::ArrayXd& a) {
 
 TEST(MujocoJointTorque, BalancesTheNominalMomentumWithJointModelErrors) {
   MujocoPlantSettings settings;
-  settings.model_errors.joint_damping = (Eigen::VectorXd(7) << 4.0, 4.0, 2.0, 2.0, 1.0, 1.0, 0.5).finished();
-  settings.model_errors.armature = (Eigen::VectorXd(7) << 0.4, 0.4, 0.2, 0.2, 0.1, 0.1, 0.05).finished();
-  settings.model_errors.friction_loss = (Eigen::VectorXd(7) << 1.5, 1.5, 1.0, 1.0, 0.5, 0.5, 0.3).finished();
+  settings.plant.model_errors.joint_damping = (Eigen::VectorXd(7) << 4.0, 4.0, 2.0, 2.0, 1.0, 1.0, 0.5).finished();
+  settings.plant.model_errors.armature = (Eigen::VectorXd(7) << 0.4, 0.4, 0.2, 0.2, 0.1, 0.1, 0.05).finished();
+  settings.plant.model_errors.friction_loss = (Eigen::VectorXd(7) << 1.5, 1.5, 1.0, 1.0, 0.5, 0.5, 0.3).finished();
   const Balance coarse = balance(settings);  // 10 sub-steps, h = 0.1 ms
   MujocoPlantSettings fine_settings = settings;
-  fine_settings.sub_steps = 100;             // h = 10 µs
+  fine_settings.plant.sub_steps = 100;             // h = 10 µs
   const Balance fine = balance(fine_settings);
   std::printf("momentum balance, worst per joint [N m]\n  h = 0.1 ms:          %s\n  h = 10 us:           %s\n"
               "  command for tau_J:   %s\n  h D |qdd| (h = 0.1 ms): %s\n  least A |qdd|:       %s\n",

@@ -86,12 +86,12 @@ TEST_F(MujocoPlantImport, GravityTorqueAgreesWithCfmpc) {
 // withMassErrors to cfmpc's model: two implementations of one change.
 TEST_F(MujocoPlantImport, MassErrorsAgreeWithWithMassErrors) {
   MujocoPlantSettings settings;
-  settings.model_errors.mass_scale = 1.05;
-  settings.model_errors.payload_mass = 0.8;
-  settings.model_errors.payload_frame = "lwr_flange";
-  settings.model_errors.payload_center = Eigen::Vector3d(0.02, -0.01, 0.05);
+  settings.plant.model_errors.mass_scale = 1.05;
+  settings.plant.model_errors.payload_mass = 0.8;
+  settings.plant.model_errors.payload_frame = "lwr_flange";
+  settings.plant.model_errors.payload_center = Eigen::Vector3d(0.02, -0.01, 0.05);
   MujocoPlant plant(model_, kUrdf, Environment(), {}, settings);
-  const Model truth = withMassErrors(model_, settings.model_errors);
+  const Model truth = withMassErrors(model_, settings.plant.model_errors);
   Data truth_data(truth);
   test::RandomStates random(model_, 9);
   double error = 0.0, change = 0.0;
@@ -108,14 +108,14 @@ TEST_F(MujocoPlantImport, MassErrorsAgreeWithWithMassErrors) {
 
 TEST_F(MujocoPlantImport, JointErrorsReachMujoco) {
   MujocoPlantSettings settings;
-  settings.model_errors.joint_damping = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7);
-  settings.model_errors.armature = Eigen::VectorXd::Constant(7, 0.05);
-  settings.model_errors.friction_loss = Eigen::VectorXd::Constant(7, 0.5);
+  settings.plant.model_errors.joint_damping = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7);
+  settings.plant.model_errors.armature = Eigen::VectorXd::Constant(7, 0.05);
+  settings.plant.model_errors.friction_loss = Eigen::VectorXd::Constant(7, 0.5);
   MujocoPlant plant(model_, kUrdf, Environment(), {}, settings);
   const mjModel* m = plant.mujocoModel();
   for (int k = 1; k <= model_.nq(); ++k) {
     const int dof = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, model_.joint(k).name.c_str())];
-    EXPECT_EQ(m->dof_damping[dof], settings.model_errors.joint_damping(k - 1));
+    EXPECT_EQ(m->dof_damping[dof], settings.plant.model_errors.joint_damping(k - 1));
     EXPECT_EQ(m->dof_armature[dof], 0.05);
     EXPECT_EQ(m->dof_frictionloss[dof], 0.5);
   }
@@ -144,7 +144,7 @@ TEST_P(MujocoPlantContact, RestingSphereIsPushedUpWithTheMaterialsStiffness) {
   floor.damping = 2.0 * std::sqrt(stiffness * 2.0);  // about critical on a 2 kg contact
   floor.friction_coefficient = 1.0;
   MujocoPlantSettings settings;
-  settings.model_errors.joint_damping = Eigen::VectorXd::Constant(7, 3.0);  // settles the arm
+  settings.plant.model_errors.joint_damping = Eigen::VectorXd::Constant(7, 3.0);  // settles the arm
   Environment environment;
   // A pad under the sphere alone: its top at the sphere's lowest point.
   environment.add(Obstacle::box("pad", center - Eigen::Vector3d(0, 0, radius + 0.03), Eigen::Matrix3d::Identity(),
@@ -215,10 +215,10 @@ TEST(MujocoPlant, BadSettingsAndFilesThrowNamingTheValue) {
   s.impedance = 1.0;
   EXPECT_NE(message(s).find("impedance = 1"), std::string::npos) << message(s);
   s = {};
-  s.sub_steps = 0;
+  s.plant.sub_steps = 0;
   EXPECT_NE(message(s).find("sub_steps = 0"), std::string::npos) << message(s);
   s = {};
-  s.model_errors.armature = Eigen::VectorXd::Constant(3, 0.1);
+  s.plant.model_errors.armature = Eigen::VectorXd::Constant(3, 0.1);
   EXPECT_NE(message(s).find("armature has 3 values"), std::string::npos) << message(s);
   EXPECT_NE(message({}, "/nonexistent.urdf").find("cannot read '/nonexistent.urdf'"), std::string::npos);
 }

@@ -22,7 +22,7 @@ TEST(MujocoPlantAllocation, StepAllocatesNothing) {
   HumanHand hand(model, 3, 0.04, hand_material, {{0.0, Eigen::Vector3d(0, 0.2, 0)}, {1.0, Eigen::Vector3d(0, 0.08, 0)}});
   hand.setRelativeToLink(Eigen::Vector3d(0, 0, 0.1), 0.2);  // anchored inside a step
   MujocoPlantSettings settings;
-  settings.model_errors.friction_loss = Eigen::VectorXd::Constant(7, 0.5);
+  settings.plant.model_errors.friction_loss = Eigen::VectorXd::Constant(7, 0.5);
   MujocoPlant plant(model, CFMPC_MODEL_DIR "/lwr4plus.urdf", test::obstaclesOfEveryKind(rough), {hand}, settings);
   const test::StepAllocations steps = test::countStepAllocations(plant, 1500);
   EXPECT_EQ(steps.allocations, 0);

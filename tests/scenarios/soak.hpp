@@ -145,7 +145,7 @@ inline std::vector<PiecewiseTrajectory::Segment> repeatLaps(const std::vector<Pi
 inline SoakReport runSoak(const SoakOptions& options) {
   Scenario scenario = loadScenario(options.scenario_file);
   const Model model = loadUrdf(scenario.model_path);
-  const double period = scenario.simulator.plant.control_period;
+  const double period = scenario.plant.control_period;
   double cycle_start = 0.0, cycle_period = 0.0;
   scenario.reference = detail::repeatLaps(scenario.reference, options.duration, cycle_start, cycle_period);
   scenario.hands.clear();   // hybrid.yaml's scripted hand gives way to the random presses

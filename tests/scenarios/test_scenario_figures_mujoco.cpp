@@ -2,11 +2,11 @@
 // test_scenario_figures.cpp, through MuJoCo's contacts and joint model, against the same bounds, the
 // paper's own figures.
 //
-// The obstacle runs as shipped, with MuJoCo's friction (μ = 1) on the box. The hybrid runs with the
-// wall and the hand frictionless, the contact the controller's spring model (eqs. 6–9) and the paper
-// assume: with μ = 1 the circle drags the end effector along the wall and the hand drags link 3,
-// and the shortened hybrid (twice the paper's speed) leaves the paper's bounds — README.md, "On
-// MuJoCo", has those figures and those of the LWR's model errors, which leave them too.
+// The obstacle runs with friction μ = 1 on the box. The hybrid runs with the wall and the hand
+// frictionless, the contact the controller's spring model (eqs. 6–9) and the paper assume: with
+// μ = 1 the circle drags the end effector along the wall and the hand drags link 3, and the
+// shortened hybrid (twice the paper's speed) leaves the paper's bounds — README.md, "On MuJoCo",
+// has those figures and those of the LWR's model errors, which leave them too.
 
 #include <gtest/gtest.h>
 
@@ -27,15 +27,20 @@ std::vector<std::string> onMujoco(std::vector<std::string> overrides) {
   return overrides;
 }
 
+std::vector<std::string> onAFrictionalBox(std::vector<std::string> overrides) {
+  overrides.push_back("world.obstacles.0.material.friction_coefficient=1");
+  return overrides;
+}
+
 TEST(MujocoScenarioFigures, ObstacleWithFeedbackStaysBelowTheBarrier) {
-  const ScenarioSummary s = runScenario(loadScenario(kObstacle, onMujoco(test::shortObstacle())));
+  const ScenarioSummary s = runScenario(loadScenario(kObstacle, onAFrictionalBox(onMujoco(test::shortObstacle()))));
   std::cout << toText(s);
   EXPECT_EQ(s.plant, "mujoco");
   test::expectObstacleBelowTheBarrier(s);
 }
 
 TEST(MujocoScenarioFigures, ObstacleWithoutFeedbackPushesHard) {
-  auto overrides = onMujoco(test::shortObstacle());
+  auto overrides = onAFrictionalBox(onMujoco(test::shortObstacle()));
   overrides.push_back("controller.use_contact_feedback=false");
   const ScenarioSummary s = runScenario(loadScenario(kObstacle, overrides));
   std::cout << toText(s);

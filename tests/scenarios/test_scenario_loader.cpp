@@ -69,7 +69,7 @@ TEST(ScenarioLoader, ReadsAValidFile) {
   EXPECT_EQ(s.update_mode, UpdateMode::LockStep);
 }
 
-// plant: the engine sets the friction a material without friction_coefficient gets; the model
+// plant: a material without friction_coefficient is frictionless whatever the engine; the model
 // errors take one number for every joint or one per joint.
 TEST(ScenarioLoader, ReadsThePlantAndItsModelErrors) {
   const std::string path = writeFile("valid_plant", kValid);
@@ -88,15 +88,15 @@ TEST(ScenarioLoader, ReadsThePlantAndItsModelErrors) {
 metrics:)"));
   const Scenario s = loadScenario(with_plant, {"world.obstacles.0.material={stiffness: mujoco_default}"});
   EXPECT_EQ(s.plant_engine, PlantEngine::Mujoco);
-  EXPECT_DOUBLE_EQ(s.obstacles[0].material.friction_coefficient, 1.0);  // MuJoCo's default
+  EXPECT_DOUBLE_EQ(s.obstacles[0].material.friction_coefficient, 0.0);  // as on the built-in plant
   EXPECT_TRUE(s.obstacles[0].material.engine_default);
-  EXPECT_EQ(s.model_errors.joint_damping, Eigen::VectorXd::Constant(7, 0.5));
-  EXPECT_DOUBLE_EQ(s.model_errors.armature(3), 0.05);
-  EXPECT_EQ(s.model_errors.friction_loss, Eigen::VectorXd::Constant(7, 0.5));
-  EXPECT_DOUBLE_EQ(s.model_errors.mass_scale, 1.05);
-  EXPECT_DOUBLE_EQ(s.model_errors.payload_mass, 0.8);
-  EXPECT_EQ(s.model_errors.payload_frame, "lwr_flange");  // the controller's end-effector frame
-  EXPECT_DOUBLE_EQ(s.model_errors.payload_center.z(), 0.05);
+  EXPECT_EQ(s.plant.model_errors.joint_damping, Eigen::VectorXd::Constant(7, 0.5));
+  EXPECT_DOUBLE_EQ(s.plant.model_errors.armature(3), 0.05);
+  EXPECT_EQ(s.plant.model_errors.friction_loss, Eigen::VectorXd::Constant(7, 0.5));
+  EXPECT_DOUBLE_EQ(s.plant.model_errors.mass_scale, 1.05);
+  EXPECT_DOUBLE_EQ(s.plant.model_errors.payload_mass, 0.8);
+  EXPECT_EQ(s.plant.model_errors.payload_frame, "lwr_flange");  // the controller's end-effector frame
+  EXPECT_DOUBLE_EQ(s.plant.model_errors.payload_center.z(), 0.05);
   EXPECT_DOUBLE_EQ(s.mujoco_impedance, 0.3);
 }
 

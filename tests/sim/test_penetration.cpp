@@ -39,32 +39,6 @@ void expectVectorNear(const Eigen::Vector3d& actual, const Eigen::Vector3d& expe
   EXPECT_LT((actual - expected).norm(), tolerance) << what << ": " << actual.transpose() << " vs " << expected.transpose();
 }
 
-// The support function's two tie rules, on a rotated, moved box and cylinder facing u squarely: a
-// vertex (rim point) for GJK/EPA, the face's (side line's) centre for a face on a plane; off the ties
-// both are the one extreme point.
-TEST(SimCollisionShapeSupport, TieRulesGiveAVertexOrTheFaceCentre) {
-  const Eigen::Matrix3d R = rotationX(0.3) * rotationY(-0.7);
-  const Eigen::Vector3d c(0.1, -0.2, 0.4);
-  const CollisionShape box = kBox.withPlacement(at(c, R));
-  const Eigen::Vector3d up = R.col(2);  // normal to the box's +z face
-  expectVectorNear(box.support(up, SupportTie::FaceCentre), c + 0.15 * up, kExact, "box face centre");
-  const Eigen::Vector3d vertex = R.transpose() * (box.support(up, SupportTie::Vertex) - c);
-  expectVectorNear(vertex.cwiseAbs(), Eigen::Vector3d(0.05, 0.1, 0.15), kExact, "box vertex");
-  EXPECT_NEAR(vertex.z(), 0.15, kExact);
-  const Eigen::Vector3d oblique = R * Eigen::Vector3d(0.3, -0.5, 0.8);
-  expectVectorNear(box.support(oblique, SupportTie::FaceCentre), box.support(oblique), kExact, "box off the ties");
-
-  const CollisionShape cylinder = kCylinder.withPlacement(at(c, R));
-  expectVectorNear(cylinder.support(up, SupportTie::FaceCentre), c + 0.1 * up, kExact, "cap centre");
-  const Eigen::Vector3d rim = R.transpose() * (cylinder.support(up) - c);
-  EXPECT_NEAR(rim.head<2>().norm(), 0.065, kExact);  // on the cap's rim
-  EXPECT_NEAR(rim.z(), 0.1, kExact);
-  const Eigen::Vector3d side = R.col(0);  // normal to the side
-  expectVectorNear(cylinder.support(side, SupportTie::FaceCentre), c + 0.065 * side, kExact, "side line centre");
-  expectVectorNear(cylinder.support(oblique, SupportTie::FaceCentre), cylinder.support(oblique), kExact,
-                   "cylinder off the ties");
-}
-
 // ---- plane ----
 
 TEST(SimPlanePenetration, SphereOnTiltedPlane) {

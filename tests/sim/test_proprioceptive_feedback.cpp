@@ -92,8 +92,9 @@ class ConstantForce final : public ExternalForces {
 
 TEST(ProprioceptiveFeedback, JointTorqueIsTheAppliedTorqueLessDampingAndNoContact) {
   const Model model = loadUrdf(kLwr);
-  RigidBodyPlantSettings settings;
-  settings.joint_damping = (Eigen::VectorXd(7) << 8.0, 8.0, 5.0, 5.0, 3.0, 2.0, 1.0).finished();
+  PlantSettings settings;
+  settings.model_errors.joint_damping = (Eigen::VectorXd(7) << 8.0, 8.0, 5.0, 5.0, 3.0, 2.0, 1.0).finished();
+  const Eigen::VectorXd& damping = settings.model_errors.joint_damping;
   const Eigen::VectorXd v0 = (Eigen::VectorXd(7) << 0.4, -0.3, 0.5, 0.6, -0.8, 0.7, 1.0).finished();
   Data data(model);
   // Within the effort limits and away from the position limits: neither clamping nor a stop.
@@ -111,8 +112,8 @@ TEST(ProprioceptiveFeedback, JointTorqueIsTheAppliedTorqueLessDampingAndNoContac
   // over 1 ms moves (monotonically, q̈ has no time to turn) from v0 towards v1: the mean of v_s
   // lies within the endpoints, so |τ_J − (u − D (v0 + v1)/2)| ≤ D |v1 − v0| / 2 per joint. The 1e-12
   // is rounding on torques of tens of N m.
-  const Eigen::VectorXd expected = command - settings.joint_damping.cwiseProduct(0.5 * (v0 + v1));
-  const Eigen::ArrayXd bound = 0.5 * settings.joint_damping.cwiseProduct(v1 - v0).cwiseAbs().array() + 1e-12;
+  const Eigen::VectorXd expected = command - damping.cwiseProduct(0.5 * (v0 + v1));
+  const Eigen::ArrayXd bound = 0.5 * damping.cwiseProduct(v1 - v0).cwiseAbs().array() + 1e-12;
   const Eigen::ArrayXd error = (report.joint_torque - expected).cwiseAbs().array();
   for (int i = 0; i < 7; ++i) EXPECT_LE(error(i), bound(i)) << "joint " << i + 1;
   // The damping is really in it: on every joint τ_J is off u by more than twice the averaging's bound.
@@ -136,7 +137,7 @@ TEST(ProprioceptiveFeedback, JointTorqueIsTheAppliedTorqueLessDampingAndNoContac
   pushed.reset(kPose, v0);
   const PlantReport& pushed_report = pushed.step(command, &contact);
   ASSERT_EQ(pushed_report.status, PlantStatus::Ok);
-  RigidBodyPlantSettings fine_settings = settings;
+  PlantSettings fine_settings = settings;
   fine_settings.control_period = settings.control_period / settings.sub_steps;
   fine_settings.sub_steps = 1;
   for (const bool with_contact : {false, true}) {
@@ -149,7 +150,7 @@ TEST(ProprioceptiveFeedback, JointTorqueIsTheAppliedTorqueLessDampingAndNoContac
       const PlantReport& r = fine.step(command, with_contact ? &contact : nullptr);
       ASSERT_EQ(r.status, PlantStatus::Ok);
       worst_sub_step = std::max(worst_sub_step,
-                                (r.joint_torque - (command - settings.joint_damping.cwiseProduct(v_start))).cwiseAbs().maxCoeff());
+                                (r.joint_torque - (command - damping.cwiseProduct(v_start))).cwiseAbs().maxCoeff());
       mean += r.joint_torque / static_cast<double>(settings.sub_steps);
     }
     const RigidBodyPlant& coarse = with_contact ? pushed : free;
@@ -192,11 +193,11 @@ Eigen::VectorXd noiseSigma(const Model& model, const Eigen::VectorXd& q, const C
 TEST(ProprioceptiveFeedback, WithoutContactTheResidualIsNoiseAndNothingIsReported) {
   const Model model = loadUrdf(kLwr);
   SimulatorSettings settings;
-  settings.feedback = proprioceptive();
-  settings.feedback.seed = 7;
+  settings.plant.feedback = proprioceptive();
+  settings.plant.feedback.seed = 7;
   Simulator sim(model, Environment{}, {}, settings);
   sim.reset(kPose, Eigen::VectorXd::Zero(7));
-  const Eigen::VectorXd sigma = noiseSigma(model, kPose, settings.feedback, sim.controlPeriod());
+  const Eigen::VectorXd sigma = noiseSigma(model, kPose, settings.plant.feedback, sim.controlPeriod());
   Data data(model);
   Eigen::ArrayXd worst = Eigen::ArrayXd::Zero(7), sum_squares = Eigen::ArrayXd::Zero(7);
   int with_feedback = 0, samples = 0;
@@ -324,8 +325,8 @@ Simulator pushingSimulator(const Model& model, std::uint64_t seed, double& hold_
                         {arrival, center + (touching + 0.02) * side},
                         {hold_start, center + (touching - 0.015) * side}});
   SimulatorSettings settings;
-  settings.feedback = proprioceptive();
-  settings.feedback.seed = seed;
+  settings.plant.feedback = proprioceptive();
+  settings.plant.feedback.seed = seed;
   return Simulator(model, Environment{}, {hand}, settings);
 }
 

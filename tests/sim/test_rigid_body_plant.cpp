@@ -25,10 +25,10 @@ const std::string kLwr = CFMPC_MODEL_DIR "/lwr4plus.urdf";
 
 Eigen::Matrix3d rotationAboutY(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 
-RigidBodyPlantSettings undamped() {
-  RigidBodyPlantSettings settings;
-  settings.joint_limit_damping = Eigen::VectorXd::Zero(7);
-  return settings;
+JointStops undamped() {
+  JointStops stops;
+  stops.damping = Eigen::VectorXd::Zero(7);
+  return stops;
 }
 
 // ½ k δ² of every link's deepest shape in every obstacle, pressing or not: the contact springs'
@@ -52,7 +52,7 @@ TEST(SimPlantEnergy, ConservedWithoutGravityDampingOrContact) {
   // Zero gravity, every joint moving at 0.5 rad/s: 1 s of tumbling through the Coriolis coupling.
   // Semi-implicit Euler errs by O(h) in energy: 5e-5 of it at h = 0.1 ms (5e-4 at 1 ms).
   const Model model = loadUrdf(kLwr).withGravity(Eigen::Vector3d::Zero());
-  RigidBodyPlant plant(model, undamped());
+  RigidBodyPlant plant(model, PlantSettings{}, undamped());
   Eigen::VectorXd v(7);
   v << 0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5;
   plant.reset(0.1 * Eigen::VectorXd::Ones(7), v);
@@ -71,7 +71,7 @@ TEST(SimPlantEnergy, ConservedFallingOntoTheJointStops) {
   // With gravity and no command, the arm falls from nearly upright onto its stops (undamped springs
   // here) and the wrist whips at up to ~100 rad/s: still within 0.5 J of its 100 J.
   const Model model = loadUrdf(kLwr);
-  RigidBodyPlant plant(model, undamped());
+  RigidBodyPlant plant(model, PlantSettings{}, undamped());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q(1) = 0.05;
   q(3) = -0.05;
@@ -112,7 +112,7 @@ Model swingingPendulum() {
 // The energy in free flight between contact episodes: semi-implicit Euler conserves a shadow
 // energy O(h |v| |λ|) (≈ 0.01 J here) away from the true one while a contact pushes, so the energy
 // is compared out of contact, once before the first episode and once after each.
-std::vector<double> energiesBetweenContacts(double contact_damping, int sub_steps = RigidBodyPlantSettings{}.sub_steps) {
+std::vector<double> energiesBetweenContacts(double contact_damping, int sub_steps = PlantSettings{}.sub_steps) {
   const Model model = swingingPendulum();
   ContactMaterial material;
   material.stiffness = 1e4;
@@ -121,7 +121,7 @@ std::vector<double> energiesBetweenContacts(double contact_damping, int sub_step
   environment.add(Obstacle::box("block", Eigen::Vector3d(0.1, 0.0, 0.15), rotationAboutY(0.3), Eigen::Vector3d(0.1, 0.3, 0.1), material));
   environment.add(Obstacle::sphere("ball", Eigen::Vector3d(-0.45, 0.0, 0.45), 0.1, material));
   SimulatorSettings settings;
-  settings.feedback.mode = FeedbackMode::GroundTruth;
+  settings.plant.feedback.mode = FeedbackMode::GroundTruth;
   settings.plant.sub_steps = sub_steps;
   Simulator sim(model, environment, {}, settings);
   sim.reset(Eigen::Vector2d(M_PI / 2, 0.0), Eigen::Vector2d::Zero());
@@ -149,7 +149,7 @@ TEST(SimPlantEnergy, ContactDampingDissipatesAnUndampedContactConserves) {
   const std::vector<double> undamped = energiesBetweenContacts(0.0);
   ASSERT_GE(undamped.size(), 4u);  // at least three contact episodes
   EXPECT_LT(largestChange(undamped), 0.05);
-  EXPECT_LT(largestChange(energiesBetweenContacts(0.0, 4 * RigidBodyPlantSettings{}.sub_steps)), largestChange(undamped) / 3.0);
+  EXPECT_LT(largestChange(energiesBetweenContacts(0.0, 4 * PlantSettings{}.sub_steps)), largestChange(undamped) / 3.0);
   // Damped: every episode loses energy.
   const std::vector<double> damped = energiesBetweenContacts(20.0);
   ASSERT_GE(damped.size(), 4u);
@@ -255,7 +255,7 @@ TEST(SimStepStability, DefaultStepIsInsideTheBoundForTheLwrsSmallestEffectiveMas
   }
   EXPECT_GT(smallest, SimulatorSettings{}.smallest_effective_mass);
   EXPECT_LT(smallest, 0.1);  // and the check is not slack by much: link 7's flange, ~0.076 kg
-  const double h = RigidBodyPlantSettings{}.control_period / RigidBodyPlantSettings{}.sub_steps;
+  const double h = PlantSettings{}.subStep();
   EXPECT_GT(semiImplicitEulerStepBound(1e5, 100.0, SimulatorSettings{}.smallest_effective_mass), 5.0 * h);
   RecordProperty("smallest_effective_mass_kg", std::to_string(smallest));
 }
@@ -291,7 +291,7 @@ struct WallPress {
     settings.plant.sub_steps = sub_steps;
     settings.smallest_effective_mass = smallest_mass;
     settings.stability_margin = 1.0;
-    settings.feedback.mode = FeedbackMode::GroundTruth;
+    settings.plant.feedback.mode = FeedbackMode::GroundTruth;
     Simulator sim(model, environment, {}, settings);
     sim.reset(q_start, v_start);
     Eigen::VectorXd command(7);
@@ -324,7 +324,7 @@ TEST(SimStiffContact, SettlesToTheAnalyticStaticForce) {
   Eigen::VectorXd q, v, residual;
   Eigen::VectorXd start = press.q0;
   start(1) -= 0.02;  // 1.5 cm off the wall: it must arrive, hit and settle
-  ASSERT_TRUE(press.run(wall, RigidBodyPlantSettings{}.sub_steps, SimulatorSettings{}.smallest_effective_mass, start,
+  ASSERT_TRUE(press.run(wall, PlantSettings{}.sub_steps, SimulatorSettings{}.smallest_effective_mass, start,
                         Eigen::VectorXd::Zero(7), 3000, contact, q, v, residual));
   EXPECT_LT((contact.force - press.target_force * press.normal).norm(), 1e-3 * press.target_force)
       << "force " << contact.force.transpose();
@@ -392,7 +392,7 @@ TEST(SimPlant, JointStopHoldsAPushAndReportsIt) {
     command(6) = 10.0;
     plant.step(command);
   }
-  const double k = plant.settings().joint_limit_stiffness(6);
+  const double k = plant.jointStops().stiffness(6);
   EXPECT_DOUBLE_EQ(k, 38.0 / 0.02);
   EXPECT_NEAR(plant.q()(6), model.positionUpper()(6) + 10.0 / k, 1e-6);
   EXPECT_TRUE(plant.report().beyond_limit(6));
@@ -414,8 +414,8 @@ TEST(SimPlant, BadCommandIsReportedAndDoesNotAdvance) {
 TEST(SimPlant, ViscousJointDampingSlowsAFreeJoint) {
   // The lever spinning freely: D q̇ on its inertia I = 0.251 kg m² decays the rate as
   // (1 − h D / I)^N ≈ exp(−D t / I).
-  RigidBodyPlantSettings settings;
-  settings.joint_damping = Eigen::VectorXd::Constant(1, 0.5);
+  PlantSettings settings;
+  settings.model_errors.joint_damping = Eigen::VectorXd::Constant(1, 0.5);
   RigidBodyPlant plant(Lever::model(), settings);
   plant.reset(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1));
   const double inertia = Lever::effectiveMass() * Lever::kLength * Lever::kLength;
@@ -426,27 +426,30 @@ TEST(SimPlant, ViscousJointDampingSlowsAFreeJoint) {
 
 TEST(SimPlant, ConfigurationErrorsNameTheBadValue) {
   const Model model = loadUrdf(kLwr);
-  const auto message = [&](const RigidBodyPlantSettings& s) {
+  const auto message = [&](const PlantSettings& s, const JointStops& stops = {}) {
     try {
-      RigidBodyPlant plant(model, s);
+      RigidBodyPlant plant(model, s, stops);
     } catch (const std::invalid_argument& e) {
       return std::string(e.what());
     }
     return std::string();
   };
-  RigidBodyPlantSettings s;
+  PlantSettings s;
   s.sub_steps = 0;
   EXPECT_NE(message(s).find("sub_steps = 0"), std::string::npos) << message(s);
-  s = RigidBodyPlantSettings{};
+  s = PlantSettings{};
   s.control_period = -1e-3;
   EXPECT_NE(message(s).find("control_period"), std::string::npos) << message(s);
-  s = RigidBodyPlantSettings{};
-  s.joint_damping = Eigen::VectorXd::Zero(3);
-  EXPECT_NE(message(s).find("joint_damping has size 3"), std::string::npos) << message(s);
-  s = RigidBodyPlantSettings{};
-  s.joint_limit_stiffness = Eigen::VectorXd::Constant(7, 100.0);
-  s.joint_limit_stiffness(4) = -1.0;
-  EXPECT_NE(message(s).find("lwr_joint_5"), std::string::npos) << message(s);
+  s = PlantSettings{};
+  s.model_errors.joint_damping = Eigen::VectorXd::Zero(3);
+  EXPECT_NE(message(s).find("joint_damping"), std::string::npos) << message(s);
+  s = PlantSettings{};
+  s.model_errors.armature = Eigen::VectorXd::Constant(7, 0.1);
+  EXPECT_NE(message(s).find("armature is not modelled by the built-in plant"), std::string::npos) << message(s);
+  JointStops stops;
+  stops.stiffness = Eigen::VectorXd::Constant(7, 100.0);
+  stops.stiffness(4) = -1.0;
+  EXPECT_NE(message(PlantSettings{}, stops).find("lwr_joint_5"), std::string::npos) << message(PlantSettings{}, stops);
 }
 
 }  // namespace

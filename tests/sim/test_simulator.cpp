@@ -83,7 +83,7 @@ double meanHoldForce(bool stiff, double& largest_force) {
                         {2.2, center + (touching - 0.03) * side},
                         {2.7, center + (touching + 0.05) * side}});
   SimulatorSettings settings;
-  settings.feedback.mode = FeedbackMode::GroundTruth;
+  settings.plant.feedback.mode = FeedbackMode::GroundTruth;
   Simulator sim(model, Environment{}, {hand}, settings);
   sim.reset(kPose, Eigen::VectorXd::Zero(7));
   const Eigen::MatrixXd M = crba(model, data, kPose);
@@ -228,10 +228,8 @@ TEST(Simulator, RefusesAContactTooStiffForTheStep) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("obstacle 'steel'"), std::string::npos) << e.what();
   }
-  RigidBodyPlantSettings fine;
-  fine.sub_steps = 200;  // 5 µs: now it is within the bound
   SimulatorSettings settings;
-  settings.plant = fine;
+  settings.plant.sub_steps = 200;  // 5 µs: now it is within the bound
   EXPECT_NO_THROW(Simulator(loadUrdf(kLwr), environment, {}, settings));
 }
 
@@ -246,7 +244,7 @@ TEST(Simulator, RepeatsItselfForASeedAndTheNoiseNeverTouchesThePlant) {
     environment.add(Obstacle::box("table", Eigen::Vector3d(-0.6, 0.0, 0.25), Eigen::Matrix3d::Identity(),
                                   Eigen::Vector3d(0.3, 0.4, 0.25), table));
     SimulatorSettings settings;
-    settings.feedback.seed = seed;
+    settings.plant.feedback.seed = seed;
     Simulator sim(model, environment, {}, settings);
     Eigen::VectorXd q = kPose;
     q(1) = 0.9;

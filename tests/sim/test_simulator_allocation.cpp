@@ -55,7 +55,7 @@ TEST(SimulatorAllocation, StepAllocatesNothing) {
 TEST(SimulatorAllocation, ProprioceptiveStepAllocatesNothing) {
   const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
   SimulatorSettings settings;
-  settings.feedback.mode = FeedbackMode::Proprioceptive;
+  settings.plant.feedback.mode = FeedbackMode::Proprioceptive;
   // The tare runs first, then the filter tracks the hand's contact.
   Simulator sim(model, test::obstaclesOfEveryKind(ContactMaterial{}), {approachingHand(model)}, settings);
   const test::StepAllocations steps = test::countStepAllocations(sim, kSteps);

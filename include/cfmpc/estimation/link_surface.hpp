@@ -15,12 +15,6 @@
 
 namespace cfmpc {
 
-// A point on a link's surface, link frame.
-struct SurfacePoint {
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();           // [m]
-  Eigen::Vector3d outward_normal = Eigen::Vector3d::UnitZ();  // unit
-};
-
 class LinkSurface {
  public:
   // `shapes`: the link's collision shapes, link frame (may be empty: the link has no surface and
@@ -43,13 +37,5 @@ class LinkSurface {
   std::vector<SurfacePoint> samples_;
   double area_ = 0.0;
 };
-
-// The point of `shape`'s surface nearest to `point` (both in the shape's parent frame), with the
-// outward normal there; at an edge or a rim, reached from outside, the normal points from the
-// surface to `point`. No allocation.
-SurfacePoint nearestSurfacePoint(const CollisionShape& shape, const Eigen::Vector3d& point);
-
-// The surface area of a shape [m²].
-double surfaceArea(const CollisionShape& shape);
 
 }  // namespace cfmpc

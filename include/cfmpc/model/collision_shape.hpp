@@ -1,7 +1,9 @@
 #pragma once
 // Collision primitives (paper §IV: the simulator touches them to obstacles). One type for every
 // solid in the simulated world: a link's shapes, placed in the link's frame, and an obstacle's solid,
-// placed in the world (the world being the base, link 0).
+// placed in the world (the world being the base, link 0). This is the one home of the shapes'
+// geometry — nearest surface point, signed distance, support, area — that the plants, the contact
+// estimator and the controller's feedback check share.
 
 #include <Eigen/Core>
 
@@ -18,6 +20,18 @@ enum class SupportTie {
                // coplanar slivers
   FaceCentre,  // the centre of the extreme face or side line: a flat face on a plane presses, as a
                // uniform pressure would, at its centre
+};
+
+// A point on a shape's surface, with the shape's outward unit normal there (the shape's parent frame).
+struct SurfacePoint {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();            // [m]
+  Eigen::Vector3d outward_normal = Eigen::Vector3d::UnitZ();  // unit
+};
+
+// The surface point nearest to a query point, and the query's signed distance to the surface.
+struct NearestSurfacePoint {
+  SurfacePoint surface;
+  double signed_distance = 0.0;  // [m], negative inside
 };
 
 struct CollisionShape {
@@ -57,8 +71,19 @@ struct CollisionShape {
     return s;
   }
 
+  // The point of the surface nearest to `point_in_parent` (parent frame) and the outward normal there:
+  //  - from outside, the solid's closest point; the normal points from it to the query, so that at an
+  //    edge, a corner or a cylinder's rim it is the direction of the segment, not a face's;
+  //  - from inside, the point through which the query leaves the solid soonest, with that face's
+  //    normal. Where two faces are equally near, a box takes the lower axis (x before y before z) and
+  //    a cylinder its cap.
+  // No allocation.
+  NearestSurfacePoint nearestSurfacePoint(const Eigen::Vector3d& point_in_parent) const;
+
   // Distance from a point (parent frame) to the shape's surface; negative inside.
-  double signedDistance(const Eigen::Vector3d& point_in_parent) const;
+  double signedDistance(const Eigen::Vector3d& point_in_parent) const {
+    return nearestSurfacePoint(point_in_parent).signed_distance;
+  }
 
   // The support function, argmax over the shape of u·x for a direction u (parent frame; need not be
   // unit), in the parent frame, with ties resolved by `tie`. (The two rules are not one arithmetic:
@@ -68,6 +93,9 @@ struct CollisionShape {
 
   // Radius of a sphere about placement.translation that holds the shape [m].
   double boundingRadius() const;
+
+  // The area of the surface [m²].
+  double surfaceArea() const;
 };
 
 }  // namespace cfmpc

@@ -66,10 +66,8 @@ class MujocoPlant final : public Plant {
   // MuJoCo's model and data, for renderers and checks; the data is that of the latest step.
   const mjModel_* mujocoModel() const;
   const mjData_* mujocoData() const;
-  // The MuJoCo body of link k (0..n), and MuJoCo's inverse translational weight of that body at qpos0
-  // (body_invweight0, [1/kg]): the Â of mujocoContactParameters.
+  // The MuJoCo body of link k (0..n).
   int bodyOfLink(int k) const;
-  double inverseWeightOfLink(int k) const;
 
  private:
   struct State;

@@ -5,25 +5,22 @@
 
 #include <array>
 
-#include "cfmpc/sim/contact_feedback_channel.hpp"
 #include "cfmpc/sim/contact_material.hpp"
-#include "cfmpc/sim/model_errors.hpp"
+#include "cfmpc/sim/plant_settings.hpp"
 
 namespace cfmpc {
 
 struct MujocoPlantSettings {
   static constexpr double kMinimumImpedance = 0.01, kMaximumImpedance = 0.99;  // the range of `impedance`
 
-  double control_period = 1e-3;  // [s], the command is held over it
-  int sub_steps = 10;            // MuJoCo's timestep is control_period / sub_steps
+  // What every plant takes; MuJoCo's timestep is plant.subStep(). It models all of the model errors.
+  PlantSettings plant;
   // d of MuJoCo's constraint impedance for every contact of a material with a stiffness (see
   // mujocoContactParameters). It is also the part of the unconstrained acceleration the contact removes,
   // a₁ = (1 − d) a₀ + d a_ref: the contact's apparent inertia is m / (1 − d). At 0.05 (×1.05) the
   // contact is the material's spring-damper on the link's own inertia; MuJoCo's default 0.9–0.95
   // would make it 10–20 times heavier, a slower, less damped contact (docs/notes/mujoco-plant.md).
   double impedance = 0.05;  // in [kMinimumImpedance, kMaximumImpedance]
-  ModelErrors model_errors;
-  ContactFeedbackChannelSettings feedback;  // its update_period is set to control_period
 };
 
 // MuJoCo's parameters for one (robot body, material) pair.

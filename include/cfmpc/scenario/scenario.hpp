@@ -13,7 +13,8 @@
 // then accepts or rejects like any key of the file. A 3-vector's elements may be named x, y, z.
 //
 // Sizes are bounded so that no file can make a run allocate without limit or never end: duration
-// <= 3600 s, controller.horizon and controller.solver_iterations <= 1000, plant.sub_steps <= 1000;
+// <= 3600 s, controller.horizon and controller.solver_iterations <= 1000, plant.sub_steps <= 1000
+// (PlantSettings::kMaximumSubSteps);
 // `model` must name a regular file, by a path relative to the scenario file's directory or absolute.
 
 #include <Eigen/Core>
@@ -25,10 +26,10 @@
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
 #include "cfmpc/mujoco/mujoco_plant_settings.hpp"
+#include "cfmpc/sim/contact_material.hpp"
 #include "cfmpc/sim/human_hand.hpp"
-#include "cfmpc/sim/model_errors.hpp"
 #include "cfmpc/sim/obstacle.hpp"
-#include "cfmpc/sim/simulator.hpp"
+#include "cfmpc/sim/plant_settings.hpp"
 
 namespace cfmpc {
 
@@ -85,12 +86,12 @@ struct Scenario {
   std::vector<PiecewiseTrajectory::Segment> reference;  // absolute, world frame
   std::vector<Obstacle> obstacles;
   std::vector<ScenarioHand> hands;
-  // The plant: its engine, and its settings (the built-in simulator's; the MuJoCo plant takes the
-  // control period, sub-steps and feedback channel from them too). Materials whose file gives no
-  // friction_coefficient take the engine's default: 0 (frictionless) built in, 1 in MuJoCo.
+  // The plant: its engine, and what every engine takes: the control period (the experiment's: the
+  // controller is updated once per period), the sub-steps, the model errors
+  // (plant.{joint_damping, armature, friction_loss, mass_scale, payload}) and the feedback channel
+  // (feedback.*). A material whose file gives no friction_coefficient is frictionless on both.
   PlantEngine plant_engine = PlantEngine::Builtin;
-  SimulatorSettings simulator;
-  ModelErrors model_errors;        // plant.{joint_damping, armature, friction_loss, mass_scale, payload}
+  PlantSettings plant;
   double mujoco_impedance = MujocoPlantSettings{}.impedance;  // plant.mujoco.impedance
   std::vector<int> body_links;   // the links whose true contact force max_contact_force_N takes
   std::vector<ScenarioPhase> phases;

@@ -27,15 +27,15 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <vector>
-
-#include <memory>
 
 #include "cfmpc/estimation/contact_particle_filter.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/messages/contact_feedback.hpp"
-#include "cfmpc/sim/plant.hpp"
+#include "cfmpc/messages/true_contact.hpp"
+#include "cfmpc/model/model.hpp"
 #include "cfmpc/span.hpp"
 
 namespace cfmpc {
@@ -78,8 +78,8 @@ struct ProprioceptiveFeedbackSettings {
   // wrong at rest (Δg(q) of the masses it does not know, the torque sensors' offsets). It is
   // subtracted from τ̂_ext from then on, as an F/T sensor is zeroed, and no contact is reported
   // before the tare ends. 0: no tare. The mean's own error, of noise correlated over 1/K_O, falls
-  // as 1/√tare_time and stays in τ̂_ext as a bias: a second holds it below what moves a tool's
-  // point (0.3 s left the hybrid's constant-pose force 0.12 N off, docs/notes/proprioceptive-feedback.md).
+  // as 1/√tare_time and stays in τ̂_ext as a bias, so the tare must be long enough for that bias to
+  // stay below what moves a tool's point (docs/notes/proprioceptive-feedback.md).
   double tare_time = 1.0;
 
   // [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages the

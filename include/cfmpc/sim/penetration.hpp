@@ -50,12 +50,4 @@ bool solidPenetration(const CollisionShape& solid, const CollisionShape& shape, 
 bool obstaclePenetration(const Obstacle& obstacle, const CollisionShape& shape, const Transform& shape_in_world,
                          Penetration& out);
 
-namespace detail {
-
-// The point of the shape's surface nearest to `p`, the shape's outward unit normal there and p's
-// signed distance (negative inside). From inside, that is the point through which p leaves soonest.
-void nearestSurfacePoint(const CollisionShape& shape, const Transform& shape_in_world, const Eigen::Vector3d& p,
-                         Eigen::Vector3d& surface_point, Eigen::Vector3d& outward_normal, double& signed_distance);
-
-}  // namespace detail
 }  // namespace cfmpc

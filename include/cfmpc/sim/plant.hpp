@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "cfmpc/messages/contact_feedback.hpp"
+#include "cfmpc/messages/true_contact.hpp"
 #include "cfmpc/model/model.hpp"
 #include "cfmpc/span.hpp"
 
@@ -26,22 +27,6 @@ enum class PlantStatus {
   Ok,
   InvalidCommand,  // the command has the wrong size or is not finite: the state did not advance
   DynamicsFailed,  // the integration failed (M not positive definite, a non-finite state): the state is left as it was
-};
-
-// The contact the world really makes on one link, as the plant knows it (ground truth, for the
-// feedback channel, the metrics and the logs; never shown to the controller as such). One per link,
-// as MCP-EP reports them (§II-B): when several sources press one link their forces are summed and
-// applied at the deepest source's point, whose depth, rate, normal and identity are reported.
-struct TrueContact {
-  int link = 0;                                             // 1..n
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();          // world, on the link's surface [m]
-  Eigen::Vector3d point_in_link = Eigen::Vector3d::Zero();  // the same point, link frame [m]
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();          // λ on the robot, world [N]
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();        // unit, the deepest source's outward normal
-  double depth = 0.0;                                       // δ of the deepest source [m]
-  double depth_rate = 0.0;                                  // δ̇ of the deepest source [m/s]
-  int source = 0;            // deepest source: obstacle index ≥ 0, or −1 − h for hand h
-  int pressing_sources = 0;  // how many sources press the link
 };
 
 // The joint side of one control period.

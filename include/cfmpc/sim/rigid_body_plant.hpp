@@ -19,6 +19,10 @@
 // spring-dampers τ = −max(0, k_l p + d_l ṗ) for a penetration p past the limit (never pulling);
 // the report also says which joints went past a limit in the period. The command is clamped to
 // the effort limits, and the report says which joints were clamped.
+//
+// It integrates the arm as it really is: the model with PlantSettings::model_errors' masses and
+// payload (withMassErrors) and viscous joint damping −D q̇. It has no rotor inertia and no Coulomb
+// friction (the MuJoCo plant's joint model has both), and refuses model errors that ask for them.
 
 #include <Eigen/Core>
 
@@ -26,17 +30,16 @@
 #include "cfmpc/model/data.hpp"
 #include "cfmpc/model/model.hpp"
 #include "cfmpc/sim/plant.hpp"
+#include "cfmpc/sim/plant_settings.hpp"
 
 namespace cfmpc {
 
-struct RigidBodyPlantSettings {
-  double control_period = 1e-3;  // [s], the command is held over it
-  int sub_steps = 10;            // per control period: h = control_period / sub_steps (see above)
+// The joints' hard stops, as stiff one-sided spring-dampers (see above).
+struct JointStops {
   // Empty vectors take the defaults; otherwise each has size nv (one per joint).
-  Eigen::VectorXd joint_damping;          // nv [N m s/rad], viscous friction −D q̇; default 0
-  Eigen::VectorXd joint_limit_stiffness;  // nv [N m/rad]; default τ_max / 0.02 rad: the full torque
-                                          // presses a joint 1.1° past its stop
-  Eigen::VectorXd joint_limit_damping;    // nv [N m s/rad]; default k_l × 0.5 ms
+  Eigen::VectorXd stiffness;  // nv [N m/rad]; default τ_max / 0.02 rad: the full torque presses a
+                              // joint 1.1° past its stop
+  Eigen::VectorXd damping;    // nv [N m s/rad]; default stiffness × 0.5 ms
 };
 
 // Forces from the world, asked for at every sub-step.
@@ -50,8 +53,10 @@ class ExternalForces {
 
 class RigidBodyPlant {
  public:
-  // Throws std::invalid_argument naming the bad setting.
-  explicit RigidBodyPlant(const Model& model, const RigidBodyPlantSettings& settings = {});
+  // `model` is the controller's; the plant integrates it with settings.model_errors applied.
+  // settings.feedback is not used (the simulator's channel takes it). Throws std::invalid_argument
+  // naming the bad setting, or model errors the plant does not model (armature, friction loss).
+  explicit RigidBodyPlant(const Model& model, const PlantSettings& settings = {}, const JointStops& stops = {});
 
   // Sets the state; computes M's factor there (the first sub-step's friction needs it).
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v, double time = 0.0);
@@ -61,9 +66,11 @@ class RigidBodyPlant {
   // command or a failed step is reported in the status.
   const PlantReport& step(const Eigen::Ref<const Eigen::VectorXd>& command, ExternalForces* external = nullptr);
 
+  // The arm as integrated, with the mass errors.
   const Model& model() const { return model_; }
   const Data& data() const { return data_; }
-  const RigidBodyPlantSettings& settings() const { return settings_; }
+  const PlantSettings& settings() const { return settings_; }
+  const JointStops& jointStops() const { return stops_; }
   double subStep() const { return sub_step_; }
   double time() const { return time_; }
   const Eigen::VectorXd& q() const { return q_; }
@@ -78,8 +85,10 @@ class RigidBodyPlant {
   double energy();
 
  private:
-  Model model_;
-  RigidBodyPlantSettings settings_;
+  Model model_;  // with the mass errors
+  PlantSettings settings_;
+  JointStops stops_;               // sized nv
+  Eigen::VectorXd joint_damping_;  // nv [N m s/rad], D
   Data data_;
   Data energy_data_;
   double sub_step_;                      // h [s]

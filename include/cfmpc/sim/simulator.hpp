@@ -20,25 +20,21 @@
 #include "cfmpc/sim/contact_material.hpp"
 #include "cfmpc/sim/environment.hpp"
 #include "cfmpc/sim/human_hand.hpp"
-#include "cfmpc/sim/model_errors.hpp"
 #include "cfmpc/sim/plant.hpp"
+#include "cfmpc/sim/plant_settings.hpp"
 #include "cfmpc/sim/rigid_body_plant.hpp"
-#include "cfmpc/sim/true_contact.hpp"
+#include "cfmpc/sim/true_contacts.hpp"
 
 namespace cfmpc {
 
 struct SimulatorSettings {
-  RigidBodyPlantSettings plant;
-  ContactFeedbackChannelSettings feedback;  // its update_period is set to plant.control_period
+  PlantSettings plant;     // what every plant takes: timing, the model errors, the feedback channel
+  JointStops joint_stops;  // the arm integrator's hard stops (rigid_body_plant.hpp)
   // Every contact material must be stable at the plant's sub-step with this margin, on this mass:
   // h ≤ bound(k, d, m) / margin (step_stability.hpp). The default is below the smallest effective
   // mass of any contact on the LWR (rigid_body_plant.hpp); set it for another robot.
   double smallest_effective_mass = 0.05;  // [kg]
   double stability_margin = 2.0;          // [-], ≥ 1
-  // What only the plant knows: its links' masses and payload, and its joint damping (which, when
-  // given, is plant.joint_damping's). The arm integrator has no armature or friction loss: they must
-  // be empty or zero here (the MuJoCo plant models them).
-  ModelErrors model_errors;
 };
 
 class Simulator final : public Plant, private ExternalForces {
@@ -55,7 +51,7 @@ class Simulator final : public Plant, private ExternalForces {
   const PlantStep& last() const override { return result_; }
   // The model the plant was built from, without the model errors: the controller's.
   const Model& model() const override { return model_; }
-  double controlPeriod() const override { return plant_.settings().control_period; }
+  double controlPeriod() const override { return settings_.plant.control_period; }
 
   const RigidBodyPlant& plant() const { return plant_; }
   const Environment& environment() const { return environment_; }
@@ -71,7 +67,7 @@ class Simulator final : public Plant, private ExternalForces {
 
   SimulatorSettings settings_;
   Model model_;
-  RigidBodyPlant plant_;  // of the model with the mass errors
+  RigidBodyPlant plant_;  // the arm with the model errors
   Environment environment_;
   std::vector<HumanHand> hands_;
   TrueContacts contacts_;

@@ -1,6 +1,6 @@
-// See cfmpc/sim/true_contact.hpp.
+// See cfmpc/sim/true_contacts.hpp.
 
-#include "cfmpc/sim/true_contact.hpp"
+#include "cfmpc/sim/true_contacts.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

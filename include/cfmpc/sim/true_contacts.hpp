@@ -17,12 +17,12 @@
 #include <vector>
 
 #include "cfmpc/dynamics/point_force.hpp"
+#include "cfmpc/messages/true_contact.hpp"
 #include "cfmpc/model/data.hpp"
 #include "cfmpc/model/model.hpp"
 #include "cfmpc/sim/environment.hpp"
 #include "cfmpc/sim/human_hand.hpp"
 #include "cfmpc/sim/penetration.hpp"
-#include "cfmpc/sim/plant.hpp"
 #include "cfmpc/span.hpp"
 
 namespace cfmpc {
