@@ -44,7 +44,8 @@ function(cfmpc_add_counting_test name)
 endfunction()
 
 # The layers of docs/ARCHITECTURE.md: no include from a lower layer into a higher one, none between
-# sim/ and mpc/; and the check itself catches planted violations.
+# sim/ and mpc/, none into another layer's detail/; and the check catches each planted form of
+# violation.
 add_test(NAME IncludeLayers.FollowTheArchitecture
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME IncludeLayers.CatchPlantedViolations
