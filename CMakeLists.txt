@@ -144,7 +144,18 @@ foreach(target_and_set ${cfmpc_export_sets})
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   install(EXPORT ${export_set} NAMESPACE cfmpc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cfmpc)
 endforeach()
-install(DIRECTORY include/cfmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The headers of what is installed: the renderer (cfmpc_mujoco_render) is not, and the MuJoCo plant's
+# own header only where cfmpc::mujoco is built (its settings are the scenario layer's too, and need
+# no MuJoCo).
+set(cfmpc_uninstalled_headers frame_recorder.hpp mujoco_renderer.hpp png_image.hpp)
+if(NOT CFMPC_HAVE_MUJOCO)
+  list(APPEND cfmpc_uninstalled_headers mujoco_plant.hpp)
+endif()
+set(cfmpc_header_excludes)
+foreach(header ${cfmpc_uninstalled_headers})
+  list(APPEND cfmpc_header_excludes PATTERN "mujoco/${header}" EXCLUDE)
+endforeach()
+install(DIRECTORY include/cfmpc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} ${cfmpc_header_excludes})
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cfmpc/models)
 install(DIRECTORY examples/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cfmpc/examples/scenarios)
 configure_package_config_file(cmake/cfmpcConfig.cmake.in

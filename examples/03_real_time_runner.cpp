@@ -34,7 +34,9 @@ int main(int argc, char** argv) try {
   std::vector<cfmpc::HumanHand> hands;
   for (const cfmpc::ScenarioHand& h : scenario.hands)
     hands.emplace_back(*model, h.link, h.radius, h.material, h.path, h.interpolation);
-  cfmpc::Simulator robot(*model, cfmpc::Environment(scenario.obstacles), hands, cfmpc::SimulatorSettings{scenario.plant});
+  cfmpc::SimulatorSettings simulator;
+  simulator.plant = scenario.plant;
+  cfmpc::Simulator robot(*model, cfmpc::Environment(scenario.obstacles), hands, simulator);
   robot.reset(scenario.initial_q, scenario.initial_v);
 
   cfmpc::RealTimeRunnerSettings settings;

@@ -303,13 +303,13 @@ void ContactParticleFilter::resample(Track& t) {
 }
 
 void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
-                                   const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed) {
+                                   const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed) noexcept {
   update(q, external_torque, elapsed, sigma_);
 }
 
 void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed,
-                                   const Eigen::Ref<const Eigen::VectorXd>& residual_sigma) {
+                                   const Eigen::Ref<const Eigen::VectorXd>& residual_sigma) noexcept {
   if (!q.allFinite() || !external_torque.allFinite() || !std::isfinite(elapsed) || !residual_sigma.allFinite() ||
       !(residual_sigma.array() > 0.0).all())
     return;

@@ -74,7 +74,7 @@ void MomentumObserver::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const E
 
 const Eigen::VectorXd& MomentumObserver::update(const Eigen::Ref<const Eigen::VectorXd>& q,
                                                 const Eigen::Ref<const Eigen::VectorXd>& v,
-                                                const Eigen::Ref<const Eigen::VectorXd>& tau) {
+                                                const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept {
   assert(q.size() == model_.nq() && v.size() == model_.nv() && tau.size() == model_.nv());
   ok_ = q.allFinite() && v.allFinite() && tau.allFinite();
   if (!ok_) return residual_;

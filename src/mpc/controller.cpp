@@ -21,7 +21,7 @@ void computePolicyTorque(const Model& model, const Eigen::Ref<const Eigen::Vecto
                          const Eigen::Ref<const Eigen::MatrixXd>& feedback_gain,
                          const Eigen::Ref<const Eigen::VectorXd>& solution_state,
                          const Eigen::Ref<const Eigen::VectorXd>& state, Eigen::Ref<Eigen::VectorXd> state_error,
-                         Eigen::Ref<Eigen::VectorXd> torque) {
+                         Eigen::Ref<Eigen::VectorXd> torque) noexcept {
   torque = feedforward_torque;
   if (state.allFinite()) {
     state_error = state - solution_state;
@@ -255,7 +255,7 @@ bool Controller::plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_sta
 }
 
 const Command& Controller::update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state,
-                                  Span<ContactFeedback> feedback) {
+                                  Span<ContactFeedback> feedback) noexcept {
   const auto start = std::chrono::steady_clock::now();
   const int nq = model_->nq();
   const auto finish = [&](ControllerStatus status) -> const Command& {

@@ -195,7 +195,7 @@ void RealTimeRunner::gravityCompensation(Eigen::Ref<Eigen::VectorXd> torque) {
 }
 
 ControlStatus RealTimeRunner::control(double t, const Eigen::Ref<const Eigen::VectorXd>& state,
-                                      Eigen::Ref<Eigen::VectorXd> torque) {
+                                      Eigen::Ref<Eigen::VectorXd> torque) noexcept {
   const std::int64_t entered = steadyNanoseconds();
   const int nq = model_->nq(), nv = model_->nv();
   control_ticks_.add();

@@ -587,7 +587,7 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
   s.publish();
 }
 
-const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& command) {
+const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& command) noexcept {
   State& s = *state_;
   mjModel* m = s.m.get();
   mjData* d = s.d.get();

@@ -164,11 +164,11 @@ void ContactFeedbackChannel::deliver(const Sample& sample) {
   ++deliveries_;
 }
 
-void ContactFeedbackChannel::update(double time, Span<TrueContact> truth, const JointSensing& joints) {
+void ContactFeedbackChannel::update(double time, Span<TrueContact> truth, const JointSensing& joints) noexcept {
   advance(time, truth, &joints);
 }
 
-void ContactFeedbackChannel::update(double time, Span<TrueContact> truth) { advance(time, truth, nullptr); }
+void ContactFeedbackChannel::update(double time, Span<TrueContact> truth) noexcept { advance(time, truth, nullptr); }
 
 void ContactFeedbackChannel::advance(double time, Span<TrueContact> truth, const JointSensing* joints) {
   // Run starts are sums of periods; a tolerance keeps one landing on an update time from slipping.

@@ -99,7 +99,7 @@ const Eigen::VectorXd& RigidBodyPlant::limitTorque(const Eigen::Ref<const Eigen:
   return limit_torque_;
 }
 
-const PlantReport& RigidBodyPlant::step(const Eigen::Ref<const Eigen::VectorXd>& command, ExternalForces* external) {
+const PlantReport& RigidBodyPlant::step(const Eigen::Ref<const Eigen::VectorXd>& command, ExternalForces* external) noexcept {
   const int nv = model_.nv();
   report_.status = PlantStatus::Ok;
   report_.any_torque_clamped = false;

@@ -80,7 +80,7 @@ void Simulator::anchorHands(double time, const Data& kinematics) {
     if (hand.needsAnchor(time)) hand.anchor(kinematics.link_placement[static_cast<size_t>(hand.link())]);
 }
 
-PointForces Simulator::evaluate(double time, const Data& kinematics) {
+PointForces Simulator::evaluate(double time, const Data& kinematics) noexcept {
   anchorHands(time, kinematics);
   if (!(contacts_fresh_ && time == contacts_time_))
     contacts_.evaluate(plant_.model(), kinematics, environment_, hands_, time, plant_.subStep());
@@ -88,7 +88,7 @@ PointForces Simulator::evaluate(double time, const Data& kinematics) {
   return contacts_.pointForces();
 }
 
-const PlantStep& Simulator::step(const Eigen::Ref<const Eigen::VectorXd>& command) {
+const PlantStep& Simulator::step(const Eigen::Ref<const Eigen::VectorXd>& command) noexcept {
   const PlantReport& report = plant_.step(command, this);
   result_.status = report.status;
   anchorHands(plant_.time(), plant_.data());

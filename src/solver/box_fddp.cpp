@@ -122,10 +122,6 @@ void BoxFddp::decreaseRegularization() {
   regularization_ = std::max(regularization_ / settings_.regularization_factor, settings_.regularization_min);
 }
 
-void BoxFddp::setRegularization(double regularization) {
-  regularization_ = std::clamp(regularization, settings_.regularization_min, settings_.regularization_max);
-}
-
 void BoxFddp::shiftSolution() {
   shiftHorizon(xs_, us_);
   for (int t = 0; t + 1 < horizon_; ++t)
@@ -133,7 +129,7 @@ void BoxFddp::shiftSolution() {
 }
 
 const BoxFddpResult& BoxFddp::solve(const std::vector<Eigen::VectorXd>& xs_init,
-                                    const std::vector<Eigen::VectorXd>& us_init) {
+                                    const std::vector<Eigen::VectorXd>& us_init) noexcept {
   bool valid = xs_init.size() == xs_.size() && us_init.size() == us_.size();
   for (size_t t = 0; valid && t < xs_.size(); ++t) valid = xs_init[t].size() == nx_;
   for (size_t t = 0; valid && t < us_.size(); ++t) valid = us_init[t].size() == us_[t].size();
@@ -161,7 +157,7 @@ const BoxFddpResult& BoxFddp::solve(const std::vector<Eigen::VectorXd>& xs_init,
   return result_;
 }
 
-const BoxFddpResult& BoxFddp::solve() { return solveFromIterate(); }
+const BoxFddpResult& BoxFddp::solve() noexcept { return solveFromIterate(); }
 
 bool BoxFddp::evaluateIterate() {
   for (int t = 0; t < horizon_; ++t) {

@@ -29,6 +29,16 @@ endfunction()
 
 run_step("install to ${prefix}" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --config ${CONFIG})
 
+# No installed header needs MuJoCo's: the renderer's headers, which do, belong to a library that is
+# not installed.
+file(GLOB_RECURSE installed_headers ${prefix}/include/cfmpc/*.hpp)
+foreach(header ${installed_headers})
+  file(STRINGS ${header} mujoco_includes REGEX "#[ \t]*include[ \t]*[<\"]mujoco/")
+  if(mujoco_includes)
+    message(FATAL_ERROR "install test: the installed ${header} includes MuJoCo's headers: ${mujoco_includes}")
+  endif()
+endforeach()
+
 set(generator_args)
 if(GENERATOR)
   set(generator_args -G ${GENERATOR})

@@ -248,7 +248,9 @@ ClosedLoop runClosedLoop(const RealTimeRunnerSettings& settings) {
   const int n = model.nv();
   std::vector<HumanHand> hands;
   for (const ScenarioHand& h : f.scenario.hands) hands.emplace_back(model, h.link, h.radius, h.material, h.path, h.interpolation);
-  Simulator simulator(model, Environment(f.scenario.obstacles), hands, SimulatorSettings{f.scenario.plant});
+  SimulatorSettings simulator_settings;
+  simulator_settings.plant = f.scenario.plant;
+  Simulator simulator(model, Environment(f.scenario.obstacles), hands, simulator_settings);
   simulator.reset(f.scenario.initial_q, f.scenario.initial_v);
 
   struct Sensed {

@@ -84,7 +84,7 @@ TEST(ProprioceptiveFeedback, BadSettingsThrowNamingTheSetting) {
 class ConstantForce final : public ExternalForces {
  public:
   explicit ConstantForce(const PointForce& f) : force_(f) {}
-  PointForces evaluate(double, const Data&) override { return PointForces(&force_, 1); }
+  PointForces evaluate(double, const Data&) noexcept override { return PointForces(&force_, 1); }
 
  private:
   PointForce force_;

@@ -102,11 +102,11 @@ class ContactParticleFilter {
   // run (for the particles' memory). Non-finite input is ignored (the estimate is kept). No
   // allocation, no throw.
   void update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& external_torque,
-              double elapsed);
+              double elapsed) noexcept;
   // The same with σ per joint [N m] (nv, > 0) in place of settings().residual_noise: the residual's
   // noise differs by an order of magnitude between a shoulder and a wrist joint.
   void update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& external_torque,
-              double elapsed, const Eigen::Ref<const Eigen::VectorXd>& residual_sigma);
+              double elapsed, const Eigen::Ref<const Eigen::VectorXd>& residual_sigma) noexcept;
 
   // The contacts found at the latest run, one per link.
   Span<ContactFeedback> contacts() const { return Span<ContactFeedback>(output_.data(), static_cast<size_t>(output_count_)); }

@@ -53,7 +53,7 @@ class MomentumObserver {
   // period that just ended (held constant over it). Returns τ̂_ext = r_k. Sizes other than nq, nv, nv
   // are the caller's bug (asserted); a non-finite value leaves the observer as it was, and ok() false.
   const Eigen::VectorXd& update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
-                                const Eigen::Ref<const Eigen::VectorXd>& tau);
+                                const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept;
 
   const Eigen::VectorXd& residual() const { return residual_; }  // τ̂_ext [N m], nv
   const Eigen::MatrixXd& inertia() const { return data_.M; }      // M(q) [kg m²], nv x nv, at the latest accepted sample

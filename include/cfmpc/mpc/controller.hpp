@@ -133,7 +133,7 @@ void computePolicyTorque(const Model& model, const Eigen::Ref<const Eigen::Vecto
                          const Eigen::Ref<const Eigen::MatrixXd>& feedback_gain,
                          const Eigen::Ref<const Eigen::VectorXd>& solution_state,
                          const Eigen::Ref<const Eigen::VectorXd>& state, Eigen::Ref<Eigen::VectorXd> state_error,
-                         Eigen::Ref<Eigen::VectorXd> torque);
+                         Eigen::Ref<Eigen::VectorXd> torque) noexcept;
 
 class Controller {
  public:
@@ -143,7 +143,7 @@ class Controller {
 
   // One MPC update at time t [s] from the measured state x̃ = (q, v) and the feedback available now
   // (at most one per link: a second one for the same link is rejected as a duplicate).
-  const Command& update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state, Span<ContactFeedback> feedback);
+  const Command& update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state, Span<ContactFeedback> feedback) noexcept;
 
   // u = u₀ + K₀ (x − x₀) of `command`, clamped to the torque limits: the command between updates
   // (the free computePolicyTorque above). `torque` is resized to nv if it has another size. It uses

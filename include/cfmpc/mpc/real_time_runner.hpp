@@ -156,7 +156,7 @@ class RealTimeRunner {
 
   // The control loop, from one thread only, every control period: publishes x = (q, v) measured at t
   // [s] for the MPC and writes the command into `torque` (n). Wait-free, no allocation, no throw.
-  ControlStatus control(double t, const Eigen::Ref<const Eigen::VectorXd>& state, Eigen::Ref<Eigen::VectorXd> torque);
+  ControlStatus control(double t, const Eigen::Ref<const Eigen::VectorXd>& state, Eigen::Ref<Eigen::VectorXd> torque) noexcept;
 
   // The feedback source, from one thread only: the contacts now in force, replacing the previous set
   // (empty: no contact). Entries beyond the capacity are dropped and counted. Wait-free, no allocation.

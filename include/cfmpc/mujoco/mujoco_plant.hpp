@@ -55,7 +55,7 @@ class MujocoPlant final : public Plant {
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
              double time = 0.0) override;
   // One control period under `command` [N m], nv: settings.sub_steps calls of mj_step. No allocation.
-  const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) override;
+  const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) noexcept override;
   const PlantStep& last() const override;
   const Model& model() const override;
   double controlPeriod() const override;

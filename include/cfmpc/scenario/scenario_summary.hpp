@@ -37,7 +37,7 @@ struct ContactOnsetSummary {
 };
 
 // The contact feedback the controller was given against the true contacts (of every link), the
-// figures MCP-EP reports (issue 16): per contact case — control periods with one true contact, with
+// figures MCP-EP reports: per contact case — control periods with one true contact, with
 // two — the RMSE of the point and of the force over the contact-periods whose link the feedback
 // named; how long after a link came into contact its feedback first named it; and feedback on links
 // with no true contact.

@@ -115,10 +115,10 @@ class ContactFeedbackChannel {
   void reset(double time);
   // The true contacts and the joint sensors at `time` (non-decreasing between calls; the first call
   // after reset() starts the observer). No allocation.
-  void update(double time, Span<TrueContact> truth, const JointSensing& joints);
+  void update(double time, Span<TrueContact> truth, const JointSensing& joints) noexcept;
   // The same without joint sensors: in Proprioceptive mode nothing is measured and the feedback
   // held.
-  void update(double time, Span<TrueContact> truth);
+  void update(double time, Span<TrueContact> truth) noexcept;
 
   // The latest delivered feedback, one entry per link in contact (empty before the first delivery).
   Span<ContactFeedback> feedback() const {

@@ -40,7 +40,6 @@ class HumanHand {
   // waypoint's time). Until then the hand is away and touches nothing.
   void setRelativeToLink(const Eigen::Vector3d& point_in_link,
                          double anchor_time = std::numeric_limits<double>::quiet_NaN());
-  bool relativeToLink() const { return relative_; }
   // True once the path is placed in the world (always for a world-fixed path).
   bool placed() const { return !relative_ || anchored_; }
   bool needsAnchor(double time) const { return relative_ && !anchored_ && time >= anchor_time_; }

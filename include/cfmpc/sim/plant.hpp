@@ -75,7 +75,7 @@ class Plant {
   virtual void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
                      double time = 0.0) = 0;
   // One control period under `command` [N m], nv. No allocation, no throw.
-  virtual const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) = 0;
+  virtual const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) noexcept = 0;
   // The latest step (or the reset state, as a step of status Ok).
   virtual const PlantStep& last() const = 0;
 };

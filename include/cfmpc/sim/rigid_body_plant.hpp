@@ -48,7 +48,7 @@ class ExternalForces {
   virtual ~ExternalForces() = default;
   // `kinematics` holds forwardKinematics(q, v) at `time`, and in mass_matrix_factor the Cholesky
   // factor of M from the previous sub-step. The forces stay valid until the next call.
-  virtual PointForces evaluate(double time, const Data& kinematics) = 0;
+  virtual PointForces evaluate(double time, const Data& kinematics) noexcept = 0;
 };
 
 class RigidBodyPlant {
@@ -64,7 +64,7 @@ class RigidBodyPlant {
   // Advances one control period under `command` (size nv, clamped to the effort limits), asking
   // `external` (if any) for the contact forces at each sub-step. No allocation, no throw: a bad
   // command or a failed step is reported in the status.
-  const PlantReport& step(const Eigen::Ref<const Eigen::VectorXd>& command, ExternalForces* external = nullptr);
+  const PlantReport& step(const Eigen::Ref<const Eigen::VectorXd>& command, ExternalForces* external = nullptr) noexcept;
 
   // The arm as integrated, with the mass errors.
   const Model& model() const { return model_; }

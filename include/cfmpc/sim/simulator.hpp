@@ -47,7 +47,7 @@ class Simulator final : public Plant, private ExternalForces {
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v,
              double time = 0.0) override;
   // One control period under `command` [N m], nv. No allocation.
-  const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) override;
+  const PlantStep& step(const Eigen::Ref<const Eigen::VectorXd>& command) noexcept override;
   const PlantStep& last() const override { return result_; }
   // The model the plant was built from, without the model errors: the controller's.
   const Model& model() const override { return model_; }
@@ -61,7 +61,7 @@ class Simulator final : public Plant, private ExternalForces {
   double time() const { return plant_.time(); }
 
  private:
-  PointForces evaluate(double time, const Data& kinematics) override;
+  PointForces evaluate(double time, const Data& kinematics) noexcept override;
   void publish();
   void anchorHands(double time, const Data& kinematics);  // HumanHand::setRelativeToLink
 

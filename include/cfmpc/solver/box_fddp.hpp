@@ -99,9 +99,9 @@ class BoxFddp {
   // Solves from a guess: xs (T+1 states) need not be a rollout of us (T controls); us is projected
   // onto the box first. A guess of the wrong shape returns InvalidInitialGuess, one that evaluates
   // to NaN/∞ returns NonFinite; both leave the current iterate as it was.
-  const BoxFddpResult& solve(const std::vector<Eigen::VectorXd>& xs_init, const std::vector<Eigen::VectorXd>& us_init);
+  const BoxFddpResult& solve(const std::vector<Eigen::VectorXd>& xs_init, const std::vector<Eigen::VectorXd>& us_init) noexcept;
   // Solves from the current iterate (the last solution, possibly shifted).
-  const BoxFddpResult& solve();
+  const BoxFddpResult& solve() noexcept;
   // Receding horizon warm start: drops the first node of the iterate and duplicates the last.
   void shiftSolution();
 
@@ -113,14 +113,12 @@ class BoxFddp {
   const std::vector<Eigen::VectorXd>& feedforward() const { return k_; }
   const std::vector<Eigen::MatrixXd>& feedbackGains() const { return K_; }
   const std::vector<Eigen::VectorXd>& feasibilityGaps() const { return gaps_; }
-  const std::vector<Eigen::VectorXd>& valueGradients() const { return Vx_; }
   const std::vector<Eigen::MatrixXd>& valueHessians() const { return Vxx_; }
   const BoxFddpResult& result() const { return result_; }
 
   const BoxFddpSettings& settings() const { return settings_; }
   void setSettings(const BoxFddpSettings& settings);  // validates like the constructor
   double regularization() const { return regularization_; }
-  void setRegularization(double regularization);
 
  private:
   // One node's share of the backward pass: its local model Q, the products that form it, and the box-QP

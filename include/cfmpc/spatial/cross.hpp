@@ -37,17 +37,6 @@ inline Vector6d forceCross(const Vector6d& m, const Vector6d& f) {
   return out;
 }
 
-// The matrix h×̄ with (h×̄) m = −(m ×* h): [[0, [f]×], [[f]×, [n]×]] for h = (f; n).
-inline Matrix6d forceCrossBarMatrix(const Vector6d& h) {
-  Matrix6d out;
-  const Eigen::Matrix3d F = skew(h.head<3>());
-  out.topLeftCorner<3, 3>().setZero();
-  out.topRightCorner<3, 3>() = F;
-  out.bottomLeftCorner<3, 3>() = F;
-  out.bottomRightCorner<3, 3>() = skew(h.tail<3>());
-  return out;
-}
-
 // Linear velocity, at a world point, of the motion m: v + w × point.
 inline Eigen::Vector3d pointVelocityOf(const Vector6d& m, const Eigen::Vector3d& point) {
   return m.head<3>() + m.tail<3>().cross(point);
