@@ -37,16 +37,49 @@ set(cfmpc_warnings $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
 # robot-free OCP core, the solver, the contact OCP, the MPC, contact estimation, sim. Eigen and urdfdom only.
 add_library(cfmpc
   src/model/collision_shape.cpp
+  src/model/data.cpp
   src/model/model.cpp
   src/model/urdf.cpp
+  src/dynamics/argument_size.cpp
+  src/dynamics/cholesky.cpp
+  src/dynamics/coriolis_transpose.cpp
+  src/dynamics/crba.cpp
+  src/dynamics/forward_dynamics.cpp
+  src/dynamics/forward_dynamics_derivatives.cpp
+  src/dynamics/kinematics.cpp
+  src/dynamics/rnea.cpp
+  src/dynamics/rnea_derivatives.cpp
+  src/core/action_model.cpp
+  src/core/lqr_action.cpp
+  src/core/numdiff_action.cpp
+  src/core/shooting_problem.cpp
   src/solver/box_fddp.cpp
   src/ocp/contact_dynamics_action.cpp
+  src/ocp/contact_feedback_check.cpp
   src/ocp/contact_ocp.cpp
+  src/ocp/contact_set.cpp
+  src/ocp/cost.cpp
+  src/ocp/costs/contact_force_barrier_cost.cpp
+  src/ocp/costs/contact_force_regulation_cost.cpp
+  src/ocp/costs/control_cost.cpp
+  src/ocp/costs/cost_checks.cpp
+  src/ocp/costs/frame_orientation_cost.cpp
+  src/ocp/costs/frame_position_cost.cpp
+  src/ocp/costs/joint_posture_cost.cpp
+  src/ocp/costs/joint_velocity_cost.cpp
+  src/ocp/costs/link_set.cpp
+  src/ocp/costs/state_limit_cost.cpp
+  src/ocp/node_state.cpp
+  src/ocp/numdiff_cost.cpp
+  src/ocp/spring_contact.cpp
+  src/mpc/contact_stiffness_estimator.cpp
   src/mpc/controller.cpp
   src/mpc/real_time_runner.cpp
+  src/mpc/reference_trajectory.cpp
   src/estimation/contact_particle_filter.cpp
   src/estimation/link_surface.cpp
   src/estimation/momentum_observer.cpp
+  src/estimation/nonnegative_least_squares.cpp
   src/sim/contact_feedback_channel.cpp
   src/sim/contact_material.cpp
   src/sim/convex_penetration.cpp

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Checks that cfmpc's includes follow its layers (docs/ARCHITECTURE.md): every `#include "cfmpc/..."`
-# in include/cfmpc/<layer>/ and src/<layer>/ must name its own layer or one the layer may use.
+# in include/cfmpc/<layer>/ and src/<layer>/ must name its own layer or one the layer may use, and
+# a layer's detail/ headers only from the layer itself.
 # Prints each violation as FILE:LINE: LAYER may not include TARGET, and exits 1 if there is one.
 #
 #   scripts/check-include-layers.sh [ROOT]        check the tree at ROOT (default: this checkout)
@@ -53,6 +54,10 @@ check_tree() {
       target=$(sed -E 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"cfmpc\/([^"]*)".*/\1/' <<< "$line")
       target_layer=$(layer_of "$target")
       [ "$target_layer" = "$layer" ] && continue
+      # A layer's detail/ headers are its private kernels: no other layer includes them.
+      case "$target" in
+        */detail/*) echo "$file:$number: $layer may not include cfmpc/$target (private to $target_layer)"; failed=1; continue ;;
+      esac
       case " ${allowed[$layer]} " in
         *" $target_layer "*) ;;
         *) echo "$file:$number: $layer may not include cfmpc/$target ($target_layer)"; failed=1 ;;
@@ -70,7 +75,8 @@ if [ "${1:-}" = "--self-test" ]; then
   check_tree "$scratch" > /dev/null || { echo "self-test: the unmodified tree already fails" >&2; exit 1; }
   # sim/ and mpc/ must never import each other; a lower layer never a higher one.
   for plant in "sim/simulator.hpp:cfmpc/mpc/controller.hpp" "mpc/controller.hpp:cfmpc/sim/simulator.hpp" \
-               "model/model.hpp:cfmpc/dynamics/rnea.hpp" "core/action_model.hpp:cfmpc/model/model.hpp"; do
+               "model/model.hpp:cfmpc/dynamics/rnea.hpp" "core/action_model.hpp:cfmpc/model/model.hpp" \
+               "ocp/node_state.hpp:cfmpc/dynamics/detail/recursions.hpp"; do
     cp "$root/include/cfmpc/${plant%%:*}" "$scratch/include/cfmpc/${plant%%:*}"
     printf '#include "%s"\n' "${plant##*:}" >> "$scratch/include/cfmpc/${plant%%:*}"
     if check_tree "$scratch" > /dev/null; then

@@ -20,13 +20,14 @@ if [ -f "$build_dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:[A-Z]*=.
 fi
 
 # The inputs from outside (URDF and scenario loaders, the fuzz corpora and regressions, the scenario
-# binary on good and bad files) and the real-time path (solver, box-QP, node model with contacts,
+# binary on good and bad files), the dynamics' argument-size checks (their death tests need a build
+# without NDEBUG) and the real-time path (solver, box-QP, node model with contacts,
 # controller faults and its Eigen no-malloc run, simulator, the multi-threaded runner, the contact
 # estimator: momentum observer, least squares, particle filter, the proprioceptive channel). Not here:
 # the dynamics-vs-KDL/MuJoCo comparisons, the cost and scenario-figure tests and the examples, whose
 # code these already run, so that CI stays within its time (docs/notes/sanitizers.md).
 test_binaries=(
-  test_model_urdf test_scenario_loader
+  test_model_urdf test_scenario_loader test_dynamics_argument_size
   cfmpc_solver_box_qp_test cfmpc_solver_box_fddp_test test_contact_dynamics_action
   test_controller_faults test_controller_eigen_no_malloc test_real_time_runner test_sim_simulator
   test_estimation_momentum_observer test_estimation_nonnegative_least_squares test_estimation_contact_particle_filter

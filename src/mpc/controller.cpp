@@ -9,7 +9,7 @@
 #include <string>
 
 #include "cfmpc/dynamics/crba.hpp"
-#include "cfmpc/dynamics/detail/cholesky.hpp"
+#include "cfmpc/dynamics/cholesky.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/spatial/rotation.hpp"
@@ -136,13 +136,13 @@ ContactFeedback Controller::filtered(double t, const ContactFeedback& feedback) 
 double Controller::effectiveMass(int link, const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal) {
   if (!mass_factor_current_) {
     crba(*model_, data_, last_accepted_q_);
-    mass_factor_current_ = detail::choleskyFactor(data_.M, data_.mass_matrix_factor);
+    mass_factor_current_ = choleskyFactor(data_.M, data_.mass_matrix_factor);
     if (!mass_factor_current_) return 0.0;  // M(q̃) not positive definite: no bound beyond k_env
   }
   // 1/m_eff = nᵀ J M⁻¹ Jᵀ n = ‖L⁻¹ Jᵀ n‖².
   pointJacobian(data_, link, point_in_link, point_jacobian_);
   joint_normal_.noalias() = point_jacobian_.transpose() * normal;
-  detail::choleskyForwardSolveInPlace(data_.mass_matrix_factor, joint_normal_);
+  choleskyForwardSolveInPlace(data_.mass_matrix_factor, joint_normal_);
   return 1.0 / joint_normal_.squaredNorm();
 }
 

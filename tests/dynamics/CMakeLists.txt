@@ -1,5 +1,6 @@
 cfmpc_add_test(test_dynamics_derivatives test_derivatives.cpp)
 cfmpc_add_test(test_dynamics_identities test_identities.cpp)
+cfmpc_add_test(test_dynamics_argument_size test_argument_size.cpp)
 
 # Against Orocos KDL (reference chain built from the URDF by tests/reference/kdl_chain.cpp).
 find_package(orocos_kdl REQUIRED)

@@ -12,36 +12,18 @@
 // Ṁ q̇ − C q̇ is one vector whichever C factors the Coriolis term, so this is Cᵀ v for every C with
 // Ṁ − 2C skew-symmetric, the Christoffel one among them.
 
-#include <cassert>
-
 #include <Eigen/Core>
 
-#include "cfmpc/dynamics/detail/recursions.hpp"
+#include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/dynamics/point_force.hpp"
+#include "cfmpc/model/data.hpp"
+#include "cfmpc/model/model.hpp"
 
 namespace cfmpc {
 
 // Writes out = C(q, v)ᵀ v (size n) and, in data, the placements, S_k, V_k, Ṡ_k, the world inertias
 // and h_k of rneaForward. No allocation.
-inline void coriolisTransposeTimesVelocity(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                                           const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out) {
-  assert(q.size() == data.n && v.size() == data.n && out.size() == data.n);
-  data.link_placement[0] = Transform{};
-  data.link_velocity[0].setZero();
-  for (int k = 1; k <= data.n; ++k) {
-    const auto K = static_cast<size_t>(k);
-    detail::jointStep(model.joint(k), data.link_placement[K - 1], q(k - 1), data.link_placement[K], data.motion_subspace[K]);
-    data.link_velocity[K] = data.link_velocity[K - 1] + data.motion_subspace[K] * v(k - 1);
-    data.motion_subspace_dot[K] = motionCross(data.link_velocity[K], data.motion_subspace[K]);
-    data.link_inertia_world[K] = detail::worldInertia(model.link(k).inertia, data.link_placement[K]);
-    data.link_momentum[K] = detail::inertiaTimes(data.link_inertia_world[K], data.link_velocity[K]);
-  }
-  // The momentum of the subtree from link i outwards, Σ_{k≥i} h_k, in one backward sweep.
-  Vector6d subtree_momentum = Vector6d::Zero();
-  for (int k = data.n; k >= 1; --k) {
-    const auto K = static_cast<size_t>(k);
-    subtree_momentum += data.link_momentum[K];
-    out(k - 1) = data.motion_subspace_dot[K].dot(subtree_momentum);
-  }
-}
+void coriolisTransposeTimesVelocity(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> out);
 
 }  // namespace cfmpc

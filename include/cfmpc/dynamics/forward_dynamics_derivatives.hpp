@@ -3,6 +3,8 @@
 // solution q̈ = FD(q, v, τ) gives ∂q̈/∂q = −M⁻¹ ∂τ/∂q|_{a=q̈}, ∂q̈/∂v = −M⁻¹ ∂τ/∂v|_{a=q̈},
 // ∂q̈/∂τ = M⁻¹ (Carpentier & Mansard, RSS 2018, §IV).
 
+#include <Eigen/Core>
+
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/rnea_derivatives.hpp"
 
@@ -11,15 +13,9 @@ namespace cfmpc {
 // calcDiff of forwardDynamics: assumes forwardDynamics(model, data, q, v, tau, forces) returned true
 // on this data with the same arguments, and reuses what it left: kinematics, velocities, world and
 // composite inertias, M, its Cholesky factor and q̈. Writes data.ddq_dq, data.ddq_dv, data.Minv, and
-// data.dtau_dq, data.dtau_dv at a = q̈.
-inline void forwardDynamicsDerivatives(const Model& /*model*/, Data& data, const Eigen::Ref<const Eigen::VectorXd>& /*q*/,
-                                       const Eigen::Ref<const Eigen::VectorXd>& v, PointForces forces = {}) {
-  detail::rneaAccelerationPass(data, v, data.ddq);
-  detail::subtractPointForces(data, forces);
-  detail::rneaDerivativesBackward(data, forces, true);
-  detail::choleskyInverse(data.mass_matrix_factor, data.inverse_factor, data.Minv);
-  detail::multiplyNegated(data.Minv, data.dtau_dq, data.ddq_dq);
-  detail::multiplyNegated(data.Minv, data.dtau_dv, data.ddq_dv);
-}
+// data.dtau_dq, data.dtau_dv at a = q̈. q enters only through what forwardDynamics left; its size is
+// checked.
+void forwardDynamicsDerivatives(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& v, PointForces forces = {});
 
 }  // namespace cfmpc

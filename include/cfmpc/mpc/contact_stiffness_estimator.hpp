@@ -29,43 +29,21 @@ namespace cfmpc {
 class ContactStiffnessEstimator {
  public:
   // Starts an episode at a point fixed on the link [m, link frame] along the unit normal n₀ (world).
-  void restart(const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal) {
-    anchor_ = point_in_link;
-    normal_ = normal;
-    count_ = 0;
-    mean_depth_ = mean_force_ = 0.0;
-    depth_force_ = force_force_ = 0.0;
-  }
+  void restart(const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal);
 
   const Eigen::Vector3d& anchor() const { return anchor_; }   // r_a, link frame
   const Eigen::Vector3d& normal() const { return normal_; }   // n₀, world
   long samples() const { return count_; }
 
   // One feedback sample: the anchor's world position by forward kinematics and the fed-back force.
-  void add(const Eigen::Vector3d& anchor_world, const Eigen::Vector3d& force) {
-    const double d = normal_.dot(anchor_world), f = normal_.dot(force);
-    // Welford's update of the means and the co-moment sums.
-    ++count_;
-    const double dd = d - mean_depth_, df = f - mean_force_;
-    mean_depth_ += dd / static_cast<double>(count_);
-    mean_force_ += df / static_cast<double>(count_);
-    depth_force_ += dd * (f - mean_force_);
-    force_force_ += df * (f - mean_force_);
-  }
+  void add(const Eigen::Vector3d& anchor_world, const Eigen::Vector3d& force);
 
   // c [m/N] from the samples and the prior c₀ = 1/k₀ worth a force variation ε [N].
-  double compliance(double prior_stiffness, double prior_force) const {
-    const double e2 = prior_force * prior_force;
-    return (e2 / prior_stiffness - depth_force_) / (e2 + force_force_);
-  }
+  double compliance(double prior_stiffness, double prior_force) const;
   // k = 1/c within [lowest, highest] [N/m]: the highest for 0 < c ≤ 1/highest (a rigid contact), the
   // lowest for c ≤ 0 — a force that grows as the point retreats is an environment that moves (a hand
   // pushing the link), not a spring, and the prior's k_env is the paper's answer to it.
-  double stiffness(double prior_stiffness, double prior_force, double lowest, double highest) const {
-    const double c = compliance(prior_stiffness, prior_force);
-    if (!(c > 0.0)) return lowest;
-    return c * highest <= 1.0 ? highest : std::clamp(1.0 / c, lowest, highest);
-  }
+  double stiffness(double prior_stiffness, double prior_force, double lowest, double highest) const;
 
  private:
   Eigen::Vector3d anchor_ = Eigen::Vector3d::Zero();

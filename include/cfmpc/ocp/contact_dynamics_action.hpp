@@ -5,9 +5,8 @@
 //   q̈ = FD(q, v, u + Σ J_i(q)ᵀ λ_i)                          (3)–(4)
 //   semi-implicit Euler: v⁺ = v + Δt q̈, q⁺ = q + Δt v⁺      (Crocoddyl's "Euler")
 //   explicit Euler:      q⁺ = q + Δt v,  v⁺ = v + Δt q̈      (the paper's eq. 10b read literally)
-// Explicit Euler is the default: both meet every figure of the paper's scenarios, and explicit tracks
-// the hybrid one's hand phase more closely (the figures of both are in README.md, "Concepts"). The
-// benchmark OCP keeps semi-implicit, the peer's choice, so that its timings compare.
+// Explicit Euler, eq. (10b) as the paper writes it, is the default. The benchmark OCP keeps
+// semi-implicit, the peer's choice, so that its timings compare.
 // Derivatives: ∂q̈/∂q = ∂FD/∂q|_λ + M⁻¹ Σ J_iᵀ ∂λ_i/∂q with ∂λ_i/∂q = −K_i J_i (11); the first term
 // already carries the change of J_iᵀ with q at fixed λ_i. ∂q̈/∂v = ∂FD/∂v, ∂q̈/∂u = M⁻¹.
 

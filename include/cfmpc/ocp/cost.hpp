@@ -37,17 +37,13 @@ struct CostData {
 
 class Cost {
  public:
-  Cost(std::string name, double weight, int residual_size) : name_(std::move(name)), weight_(weight), nr_(residual_size) {
-    checkWeight(weight);
-  }
+  // Throws std::invalid_argument naming the cost if the weight is negative or not finite.
+  Cost(std::string name, double weight, int residual_size);
   virtual ~Cost() = default;
 
   const std::string& name() const { return name_; }
   double weight() const { return weight_; }
-  void setWeight(double weight) {
-    checkWeight(weight);
-    weight_ = weight;
-  }
+  void setWeight(double weight);  // throws like the constructor
   int residualSize() const { return nr_; }
 
   virtual std::unique_ptr<CostData> createData(const Model& model, int nu) const {
@@ -63,10 +59,7 @@ class Cost {
   virtual bool needsGravityTorque() const { return false; }  // NodeState::gravity_torque(_dq)
 
  private:
-  void checkWeight(double weight) const {
-    if (!(weight >= 0.0) || !std::isfinite(weight))
-      throw std::invalid_argument("cost '" + name_ + "': weight must be finite and ≥ 0, got " + std::to_string(weight));
-  }
+  void checkWeight(double weight) const;
 
   std::string name_;
   double weight_;

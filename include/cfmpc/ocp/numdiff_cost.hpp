@@ -33,25 +33,7 @@
 namespace cfmpc {
 
 struct NumDiffCostData : CostData {
-  NumDiffCostData(const Cost& cost, const Model& model, int nu)
-      : CostData(cost.residualSize(), model.nv(), nu),
-        workspace(model, cost.needsGravityTorque()),
-        cost_data(cost.createData(model, nu)),
-        scratch(model.nq() + model.nv(), nu),
-        q(model.nq()),
-        v(model.nv()),
-        u(nu),
-        residual_dz(cost.residualSize(), 2 * model.nv() + nu),
-        gradient(2 * model.nv() + nu),
-        base_gradient(2 * model.nv() + nu),
-        perturbed_gradient(2 * model.nv() + nu),
-        gradient_dz(2 * model.nv() + nu, 2 * model.nv() + nu) {
-    residual_dz.setZero();
-    gradient.setZero();
-    base_gradient.setZero();
-    perturbed_gradient.setZero();
-    gradient_dz.setZero();
-  }
+  NumDiffCostData(const Cost& cost, const Model& model, int nu);
 
   NodeStateEvaluator workspace;         // the node at the perturbed points
   std::unique_ptr<CostData> cost_data;  // the differentiated cost's own data
@@ -84,90 +66,21 @@ class NumDiffCost : public Cost {
     return std::make_unique<NumDiffCostData>(cost_, model, nu);
   }
 
-  double calc(CostData& cost_data, const NodeState& node) const override {
-    auto& data = static_cast<NumDiffCostData&>(cost_data);
-    data.value = cost_.calc(*data.cost_data, node);
-    data.residual = data.cost_data->residual;
-    return data.value;
-  }
-
-  void calcDiff(CostData& cost_data, const NodeState& node, double scale, ActionData& out) const override {
-    auto& data = static_cast<NumDiffCostData&>(cost_data);
-    const Eigen::Index n = node.q.size(), nu = data.u.size();
-    const Eigen::Index nz = node.u != nullptr ? 2 * n + nu : 2 * n;
-    const double value = data.value;
-    data.residual_dz.setZero();
-    data.gradient.setZero();
-    for (Eigen::Index i = 0; i < nz; ++i) {
-      const double h = perturb(data, node, i);
-      const double perturbed_value = cost_.calc(*data.cost_data, stateAt(data, node));
-      data.residual_dz.col(i) = (data.cost_data->residual - data.residual) / h;
-      data.gradient(i) = (perturbed_value - value) / h;
-    }
-    calc(data, node);  // leave the cost's data at the node, as after an analytic calcDiff
-    data.residual_dq = data.residual_dz.leftCols(n);
-    data.residual_dv = data.residual_dz.middleCols(n, n);
-    if (node.u != nullptr) data.residual_du = data.residual_dz.rightCols(nu);
-
-    const double w = 2.0 * cost_.weight() * scale;
-    out.Lx += scale * data.gradient.head(2 * n);
-    out.Lxx.noalias() += w * data.residual_dz.leftCols(2 * n).transpose() * data.residual_dz.leftCols(2 * n);
-    if (node.u == nullptr) return;
-    out.Lu += scale * data.gradient.tail(nu);
-    out.Lxu.noalias() += w * data.residual_dz.leftCols(2 * n).transpose() * data.residual_dz.rightCols(nu);
-    out.Luu.noalias() += w * data.residual_dz.rightCols(nu).transpose() * data.residual_dz.rightCols(nu);
-  }
+  double calc(CostData& cost_data, const NodeState& node) const override;
+  void calcDiff(CostData& cost_data, const NodeState& node, double scale, ActionData& out) const override;
 
   // Forward differences of the cost's analytic gradient (its calcDiff at scale 1) into
   // data.gradient_dz, (2n + nu)² over z = (q, v, u) (2n x 2n on a terminal node); the analytic
   // gradient at the node itself goes to data.base_gradient.
-  void differentiateGradient(NumDiffCostData& data, const NodeState& node) const {
-    const Eigen::Index n = node.q.size();
-    const Eigen::Index nz = node.u != nullptr ? 2 * n + data.u.size() : 2 * n;
-    analyticGradient(data, node, data.base_gradient);
-    data.gradient_dz.setZero();
-    for (Eigen::Index i = 0; i < nz; ++i) {
-      const double h = perturb(data, node, i);
-      const NodeState perturbed = stateAt(data, node, true);
-      analyticGradient(data, perturbed, data.perturbed_gradient);
-      data.gradient_dz.col(i).head(nz) = (data.perturbed_gradient - data.base_gradient).head(nz) / h;
-    }
-    calc(data, node);
-  }
+  void differentiateGradient(NumDiffCostData& data, const NodeState& node) const;
 
  private:
   // Sets data.(q, v, u) to the node's point with coordinate i of z = (q, v, u) moved by its step;
   // returns the step.
-  static double perturb(NumDiffCostData& data, const NodeState& node, Eigen::Index i) {
-    const Eigen::Index n = node.q.size();
-    data.q = node.q;
-    data.v = node.v;
-    if (node.u != nullptr) data.u = *node.u;
-    double& z = i < n ? data.q(i) : i < 2 * n ? data.v(i - n) : data.u(i - 2 * n);
-    const double h = step(z);
-    const double before = z;
-    z += h;
-    return z - before;  // the step actually taken, after rounding
-  }
-
+  static double perturb(NumDiffCostData& data, const NodeState& node, Eigen::Index i);
   // The node at data.(q, v, u), recomputed from q with the twin's contact set.
-  NodeState stateAt(NumDiffCostData& data, const NodeState& node, bool derivatives = false) const {
-    data.workspace.evaluate(model_, contacts_, data.q, derivatives);
-    return data.workspace.state(model_, data.q, data.v, node.u != nullptr ? &data.u : nullptr);
-  }
-
-  void analyticGradient(NumDiffCostData& data, const NodeState& node, Eigen::VectorXd& gradient) const {
-    const Eigen::Index n = node.q.size();
-    data.scratch.Lx.setZero();
-    data.scratch.Lu.setZero();
-    data.scratch.Lxx.setZero();
-    data.scratch.Lxu.setZero();
-    data.scratch.Luu.setZero();
-    cost_.calc(*data.cost_data, node);
-    cost_.calcDiff(*data.cost_data, node, 1.0, data.scratch);
-    gradient.head(2 * n) = data.scratch.Lx;
-    gradient.tail(data.u.size()) = data.scratch.Lu;
-  }
+  NodeState stateAt(NumDiffCostData& data, const NodeState& node, bool derivatives = false) const;
+  void analyticGradient(NumDiffCostData& data, const NodeState& node, Eigen::VectorXd& gradient) const;
 
   const Cost& cost_;
   const Model& model_;

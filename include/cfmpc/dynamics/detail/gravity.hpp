@@ -1,6 +1,6 @@
 #pragma once
 // The gravity-only recursion shared by gravityTorque (rnea.hpp) and gravityTorqueDerivatives
-// (rnea_derivatives.hpp, where the formulas are derived).
+// (rnea_derivatives.hpp, where the formulas are derived). Private to src/dynamics/.
 
 #include "cfmpc/model/data.hpp"
 #include "cfmpc/model/model.hpp"

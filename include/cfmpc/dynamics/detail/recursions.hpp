@@ -1,15 +1,61 @@
 #pragma once
 // The world-frame recursions the dynamics algorithms share (Featherstone 2008, ch. 5 and 6, in
-// the "spatial" world coordinates; Carpentier & Mansard, RSS 2018, for the derivatives).
+// the "spatial" world coordinates; Carpentier & Mansard, RSS 2018, for the derivatives). Private to
+// src/dynamics/: inline, because each algorithm runs them once per link inside its own loop.
 
 #include <Eigen/Core>
+#include <cmath>
 
-#include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/point_force.hpp"
 #include "cfmpc/model/data.hpp"
+#include "cfmpc/model/model.hpp"
+#include "cfmpc/spatial/cross.hpp"
 
 namespace cfmpc {
 namespace detail {
+
+// Rotation by angle about a unit axis (Rodrigues).
+inline Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
+  const double s = std::sin(angle), c = std::cos(angle), t = 1.0 - c;
+  const double x = axis.x(), y = axis.y(), z = axis.z();
+  Eigen::Matrix3d R;
+  R << t * x * x + c, t * x * y - s * z, t * x * z + s * y,
+       t * x * y + s * z, t * y * y + c, t * y * z - s * x,
+       t * x * z - s * y, t * y * z + s * x, t * z * z + c;
+  return R;
+}
+
+// World placement of link k and its joint's world twist S_k, from link k−1's placement. Most
+// joints turn about a frame axis with a placement that only translates: then the rotation is two
+// columns of the parent's mixed by (cos, sin), not two 3×3 products.
+inline void jointStep(const Joint& joint, const Transform& parent, double qk, Transform& placement,
+                      Vector6d& motion_subspace) {
+  const Eigen::Vector3d joint_origin = parent.act(joint.placement.translation);
+  placement.rotation = joint.placement_rotates ? Eigen::Matrix3d(parent.rotation * joint.placement.rotation)
+                                               : parent.rotation;
+  const int k = joint.axis_index;
+  const Eigen::Vector3d axis_world =
+      k >= 0 ? Eigen::Vector3d(joint.axis_sign * placement.rotation.col(k)) : Eigen::Vector3d(placement.rotation * joint.axis);
+  if (joint.type == JointType::Revolute) {
+    if (k >= 0) {
+      const double c = std::cos(qk), s = joint.axis_sign * std::sin(qk);
+      const int i = (k + 1) % 3, j = (k + 2) % 3;
+      const Eigen::Vector3d ci = placement.rotation.col(i), cj = placement.rotation.col(j);
+      placement.rotation.col(i) = c * ci + s * cj;
+      placement.rotation.col(j) = c * cj - s * ci;
+    } else {
+      placement.rotation = placement.rotation * axisRotation(joint.axis, qk);
+    }
+    placement.translation = joint_origin;
+    // A rotation about an axis through p, taken at the world origin: (p × ω; ω).
+    motion_subspace.head<3>() = joint_origin.cross(axis_world);
+    motion_subspace.tail<3>() = axis_world;
+  } else {
+    placement.translation = joint_origin + axis_world * qk;
+    motion_subspace.head<3>() = axis_world;
+    motion_subspace.tail<3>().setZero();
+  }
+}
 
 // h = I m for a world-axes inertia (mass m, com c, I_c about com):
 // linear m (v − c × ω), angular I_c ω + c × linear.
@@ -67,6 +113,21 @@ inline void subtractPointForces(Data& data, PointForces forces) {
     const Eigen::Vector3d r = data.link_placement[K].act(pf.point);
     data.link_force[K].head<3>() -= pf.force;
     data.link_force[K].tail<3>() -= r.cross(pf.force);
+  }
+}
+
+// Backward composite-inertia pass filling data.M (both triangles); assumes placements are current.
+inline void compositeInertiaPass(Data& data) {
+  for (int k = data.n; k >= 1; --k) {
+    const auto K = static_cast<size_t>(k);
+    data.subtree_inertia[K] = OriginInertia::of(data.link_inertia_world[K]);
+    if (k < data.n) data.subtree_inertia[K] += data.subtree_inertia[K + 1];
+    data.inertia_times_axis[K] = data.subtree_inertia[K] * data.motion_subspace[K];
+    for (int i = 1; i <= k; ++i) {
+      const double Mik = data.motion_subspace[static_cast<size_t>(i)].dot(data.inertia_times_axis[K]);
+      data.M(i - 1, k - 1) = Mik;
+      data.M(k - 1, i - 1) = Mik;
+    }
   }
 }
 

@@ -32,21 +32,11 @@ class ContactForceBarrierCost : public Cost {
  public:
   // Throws std::invalid_argument on a link outside 1..n, λ_max ≤ 0 or not finite, b outside (0, 1).
   ContactForceBarrierCost(const Model& model, double weight, const std::vector<int>& links, double maximum_force,
-                          double smoothing_scale, ForceBarrierForm form)
-      : Cost("contact_force_barrier", weight, model.nq()), links_(model, links, name()), form_(form) {
-    setMaximumForce(maximum_force, smoothing_scale);
-  }
+                          double smoothing_scale, ForceBarrierForm form);
 
   void setLinks(const std::vector<int>& links) { links_.assign(links, name()); }
-  // λ_max [N] and b.
-  void setMaximumForce(double maximum_force, double smoothing_scale) {
-    if (!(maximum_force > 0.0) || !std::isfinite(maximum_force))
-      detail::throwCostArgument(name(), "maximum force λ_max must be finite and > 0, got " + detail::formatNumber(maximum_force));
-    if (!(smoothing_scale > 0.0 && smoothing_scale < 1.0))
-      detail::throwCostArgument(name(), "scale b must lie in (0, 1), got " + detail::formatNumber(smoothing_scale));
-    maximum_force_ = maximum_force;
-    smoothing_scale_ = smoothing_scale;
-  }
+  // λ_max [N] and b; throws like the constructor.
+  void setMaximumForce(double maximum_force, double smoothing_scale);
   const LinkSet& links() const { return links_; }
   double maximumForce() const { return maximum_force_; }
   double smoothingScale() const { return smoothing_scale_; }
@@ -55,31 +45,8 @@ class ContactForceBarrierCost : public Cost {
   double activationForce() const { return smoothing_scale_ * maximum_force_; }
   double threshold() const { return form_ == ForceBarrierForm::Paper ? maximum_force_ : activationForce(); }
 
-  double calc(CostData& data, const NodeState& node) const override {
-    data.residual.setZero();
-    for (const ContactState& contact : node.contacts) {
-      const int link = contact.contact->link;
-      const double norm = contact.force.norm();
-      if (links_.contains(link) && norm > activationForce()) data.residual(link - 1) = norm - threshold();
-    }
-    data.value = weight() * data.residual.squaredNorm();
-    return data.value;
-  }
-
-  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override {
-    const Eigen::Index n = node.q.size();
-    const double w = 2.0 * weight() * scale;
-    data.residual_dq.setZero();
-    for (const ContactState& contact : node.contacts) {
-      const int link = contact.contact->link;
-      const double norm = contact.force.norm();
-      if (!links_.contains(link) || !(norm > activationForce())) continue;
-      auto R = data.residual_dq.row(link - 1);
-      R.noalias() = (contact.force / norm).transpose() * contact.force_dq;
-      out.Lx.head(n).noalias() += (w * data.residual(link - 1)) * R.transpose();
-      out.Lxx.topLeftCorner(n, n).noalias() += w * R.transpose() * R;
-    }
-  }
+  double calc(CostData& data, const NodeState& node) const override;
+  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override;
 
  private:
   LinkSet links_;

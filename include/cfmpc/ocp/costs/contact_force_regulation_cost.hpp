@@ -22,49 +22,17 @@ class ContactForceRegulationCost : public Cost {
   // Throws std::invalid_argument on a link outside 1..n or a non-finite A_d or λ_des.
   ContactForceRegulationCost(const Model& model, double weight, const std::vector<int>& links,
                              const Eigen::Matrix3d& selection = Eigen::Matrix3d::Identity(),
-                             const Eigen::Vector3d& desired_force = Eigen::Vector3d::Zero())
-      : Cost("contact_force_regulation", weight, 3 * model.nq()), links_(model, links, name()) {
-    setSelection(selection);
-    setDesiredForce(desired_force);
-  }
+                             const Eigen::Vector3d& desired_force = Eigen::Vector3d::Zero());
 
   void setLinks(const std::vector<int>& links) { links_.assign(links, name()); }
-  void setSelection(const Eigen::Matrix3d& selection) {  // A_d
-    detail::requireFinite(name(), "selection matrix A_d", selection);
-    selection_ = selection;
-  }
-  void setDesiredForce(const Eigen::Vector3d& desired_force) {  // λ_des [N], world frame
-    detail::requireFinite(name(), "desired force λ_des", desired_force);
-    desired_force_ = desired_force;
-  }
+  void setSelection(const Eigen::Matrix3d& selection);          // A_d; throws if not finite
+  void setDesiredForce(const Eigen::Vector3d& desired_force);  // λ_des [N], world frame; throws if not finite
   const LinkSet& links() const { return links_; }
   const Eigen::Matrix3d& selection() const { return selection_; }
   const Eigen::Vector3d& desiredForce() const { return desired_force_; }
 
-  double calc(CostData& data, const NodeState& node) const override {
-    data.residual.setZero();
-    for (const ContactState& contact : node.contacts) {
-      const int link = contact.contact->link;
-      if (links_.contains(link))
-        data.residual.segment<3>(3 * (link - 1)).noalias() = selection_ * (contact.force - desired_force_);
-    }
-    data.value = weight() * data.residual.squaredNorm();
-    return data.value;
-  }
-
-  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override {
-    const Eigen::Index n = node.q.size();
-    const double w = 2.0 * weight() * scale;
-    data.residual_dq.setZero();
-    for (const ContactState& contact : node.contacts) {
-      const int link = contact.contact->link;
-      if (!links_.contains(link)) continue;
-      auto R = data.residual_dq.middleRows<3>(3 * (link - 1));
-      R.noalias() = selection_ * contact.force_dq;
-      out.Lx.head(n).noalias() += w * R.transpose() * data.residual.segment<3>(3 * (link - 1));
-      out.Lxx.topLeftCorner(n, n).noalias() += w * R.transpose() * R;
-    }
-  }
+  double calc(CostData& data, const NodeState& node) const override;
+  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override;
 
  private:
   LinkSet links_;

@@ -18,19 +18,12 @@ inline constexpr const char* kEndEffectorFrame = "lwr_flange";
 
 namespace detail {
 
-inline std::string formatNumber(double x) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
+// x with all 17 significant digits, so that a message shows the value that failed.
+std::string formatNumber(double x);
 
-[[noreturn]] inline void throwCostArgument(const std::string& cost, const std::string& what) {
-  throw std::invalid_argument("cost '" + cost + "': " + what);
-}
+[[noreturn]] void throwCostArgument(const std::string& cost, const std::string& what);
 
-inline void requireFinite(const std::string& cost, const char* what, double x) {
-  if (!std::isfinite(x)) throwCostArgument(cost, std::string(what) + " must be finite, got " + formatNumber(x));
-}
+void requireFinite(const std::string& cost, const char* what, double x);
 
 template <class Derived>
 inline void requireFinite(const std::string& cost, const char* what, const Eigen::MatrixBase<Derived>& m) {
@@ -41,21 +34,11 @@ inline void requireFinite(const std::string& cost, const char* what, const Eigen
                                     std::to_string(i) + ", " + std::to_string(j) + ")");
 }
 
-inline void requireSize(const std::string& cost, const char* what, Eigen::Index actual, Eigen::Index expected) {
-  if (actual != expected)
-    throwCostArgument(cost, std::string(what) + ": expected size " + std::to_string(expected) + ", got " +
-                                std::to_string(actual));
-}
+void requireSize(const std::string& cost, const char* what, Eigen::Index actual, Eigen::Index expected);
 
 // The model's index of a frame, with the cost named in the error (the model's message lists the
 // frames it has).
-inline int costFrameIndex(const std::string& cost, const Model& model, const std::string& frame) {
-  try {
-    return model.frameIndex(frame);
-  } catch (const std::invalid_argument& e) {
-    throwCostArgument(cost, e.what());
-  }
-}
+int costFrameIndex(const std::string& cost, const Model& model, const std::string& frame);
 
 }  // namespace detail
 

@@ -28,45 +28,18 @@ class FrameOrientationCost : public Cost {
  public:
   // Throws std::invalid_argument naming the frame if the model has none of that name.
   FrameOrientationCost(const Model& model, double weight, const std::string& frame = kEndEffectorFrame,
-                       const Eigen::Matrix3d& reference = Eigen::Matrix3d::Identity())
-      : Cost("frame_orientation(" + frame + ")", weight, 3), frame_index_(detail::costFrameIndex(name(), model, frame)) {
-    setReference(reference);
-  }
+                       const Eigen::Matrix3d& reference = Eigen::Matrix3d::Identity());
 
   // R_des, world frame. Throws std::invalid_argument if it is not a rotation to 1e-9.
-  void setReference(const Eigen::Matrix3d& reference) {
-    detail::requireFinite(name(), "reference rotation", reference);
-    if (!isRotation(reference)) {
-      const double defect = (reference.transpose() * reference - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-      detail::throwCostArgument(name(), "reference is not a rotation: |RᵀR − I| = " + detail::formatNumber(defect) +
-                                            ", det R = " + detail::formatNumber(reference.determinant()));
-    }
-    reference_ = reference;
-  }
+  void setReference(const Eigen::Matrix3d& reference);
   const Eigen::Matrix3d& reference() const { return reference_; }
 
   std::unique_ptr<CostData> createData(const Model& model, int nu) const override {
     return std::make_unique<FrameOrientationCostData>(model.nv(), nu);
   }
 
-  double calc(CostData& data, const NodeState& node) const override {
-    const Eigen::Matrix3d frame_rotation = framePlacement(node.model, node.kinematics, frame_index_).rotation;
-    data.residual = so3::log(frame_rotation.transpose() * reference_);
-    data.value = weight() * data.residual.squaredNorm();
-    return data.value;
-  }
-
-  void calcDiff(CostData& cost_data, const NodeState& node, double scale, ActionData& out) const override {
-    auto& data = static_cast<FrameOrientationCostData&>(cost_data);
-    const Eigen::Index n = node.q.size();
-    const double w = 2.0 * weight() * scale;
-    frameJacobian(node.model, node.kinematics, frame_index_, data.frame_jacobian);
-    const Eigen::Vector3d r = data.residual;
-    const Eigen::Matrix3d dr_dtheta = -so3::inverseRightJacobian(r) * reference_.transpose();
-    data.residual_dq.noalias() = dr_dtheta * data.frame_jacobian.bottomRows<3>();
-    out.Lx.head(n).noalias() += w * data.residual_dq.transpose() * data.residual;
-    out.Lxx.topLeftCorner(n, n).noalias() += w * data.residual_dq.transpose() * data.residual_dq;
-  }
+  double calc(CostData& data, const NodeState& node) const override;
+  void calcDiff(CostData& cost_data, const NodeState& node, double scale, ActionData& out) const override;
 
  private:
   int frame_index_;

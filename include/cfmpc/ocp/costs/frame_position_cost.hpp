@@ -17,32 +17,14 @@ class FramePositionCost : public Cost {
  public:
   // Throws std::invalid_argument naming the frame if the model has none of that name.
   FramePositionCost(const Model& model, double weight, const std::string& frame = kEndEffectorFrame,
-                    const Eigen::Vector3d& reference = Eigen::Vector3d::Zero())
-      : Cost("frame_position(" + frame + ")", weight, 3),
-        frame_(model.frame(detail::costFrameIndex(name(), model, frame))) {
-    setReference(reference);
-  }
+                    const Eigen::Vector3d& reference = Eigen::Vector3d::Zero());
 
   // p_des, world frame.
-  void setReference(const Eigen::Vector3d& reference) {
-    detail::requireFinite(name(), "reference position", reference);
-    reference_ = reference;
-  }
+  void setReference(const Eigen::Vector3d& reference);  // throws if not finite
   const Eigen::Vector3d& reference() const { return reference_; }
 
-  double calc(CostData& data, const NodeState& node) const override {
-    data.residual = pointPosition(node.kinematics, frame_.link, frame_.placement.translation) - reference_;
-    data.value = weight() * data.residual.squaredNorm();
-    return data.value;
-  }
-
-  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override {
-    const Eigen::Index n = node.q.size();
-    const double w = 2.0 * weight() * scale;
-    pointJacobian(node.kinematics, frame_.link, frame_.placement.translation, data.residual_dq);
-    out.Lx.head(n).noalias() += w * data.residual_dq.transpose() * data.residual;
-    out.Lxx.topLeftCorner(n, n).noalias() += w * data.residual_dq.transpose() * data.residual_dq;
-  }
+  double calc(CostData& data, const NodeState& node) const override;
+  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override;
 
  private:
   Frame frame_;

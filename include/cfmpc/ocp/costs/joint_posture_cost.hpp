@@ -18,39 +18,17 @@ namespace cfmpc {
 class JointPostureCost : public Cost {
  public:
   // Throws std::invalid_argument if q_ref does not have the model's nq entries or is not finite.
-  JointPostureCost(const Model& model, double weight, const Eigen::VectorXd& reference)
-      : Cost("joint_posture", weight, model.nq()) {
-    setReference(reference);
-  }
+  JointPostureCost(const Model& model, double weight, const Eigen::VectorXd& reference);
 
   // q_ref [rad]; the size is checked against the model's nq (the residual size).
-  void setReference(const Eigen::VectorXd& reference) {
-    detail::requireSize(name(), "reference posture q_ref", reference.size(), residualSize());
-    detail::requireFinite(name(), "reference posture q_ref", reference);
-    reference_ = reference;
-  }
+  void setReference(const Eigen::VectorXd& reference);
   const Eigen::VectorXd& reference() const { return reference_; }
 
   // ∂r/∂q = I is constant: set here, once.
-  std::unique_ptr<CostData> createData(const Model& model, int nu) const override {
-    detail::requireSize(name(), "model velocity dimension", model.nv(), residualSize());
-    auto data = Cost::createData(model, nu);
-    data->residual_dq.setIdentity();
-    return data;
-  }
+  std::unique_ptr<CostData> createData(const Model& model, int nu) const override;
 
-  double calc(CostData& data, const NodeState& node) const override {
-    data.residual = node.q - reference_;
-    data.value = weight() * data.residual.squaredNorm();
-    return data.value;
-  }
-
-  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override {
-    const Eigen::Index n = node.q.size();
-    const double w = 2.0 * weight() * scale;
-    out.Lx.head(n) += w * data.residual;
-    out.Lxx.topLeftCorner(n, n).diagonal().array() += w;
-  }
+  double calc(CostData& data, const NodeState& node) const override;
+  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override;
 
  private:
   Eigen::VectorXd reference_;  // q_ref

@@ -15,25 +15,10 @@ class JointVelocityCost : public Cost {
   JointVelocityCost(const Model& model, double weight) : Cost("joint_velocity", weight, model.nv()) {}
 
   // ∂r/∂v = I is constant: set here, once.
-  std::unique_ptr<CostData> createData(const Model& model, int nu) const override {
-    detail::requireSize(name(), "model velocity dimension", model.nv(), residualSize());
-    auto data = Cost::createData(model, nu);
-    data->residual_dv.setIdentity();
-    return data;
-  }
+  std::unique_ptr<CostData> createData(const Model& model, int nu) const override;
 
-  double calc(CostData& data, const NodeState& node) const override {
-    data.residual = node.v;
-    data.value = weight() * data.residual.squaredNorm();
-    return data.value;
-  }
-
-  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override {
-    const Eigen::Index n = node.v.size();
-    const double w = 2.0 * weight() * scale;
-    out.Lx.segment(n, n) += w * data.residual;
-    out.Lxx.bottomRightCorner(n, n).diagonal().array() += w;
-  }
+  double calc(CostData& data, const NodeState& node) const override;
+  void calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const override;
 };
 
 }  // namespace cfmpc

@@ -13,25 +13,14 @@ namespace cfmpc {
 class LinkSet {
  public:
   // Throws std::invalid_argument naming the cost and the link if a link is outside 1..n.
-  LinkSet(const Model& model, const std::vector<int>& links, const std::string& cost_name)
-      : member_(static_cast<size_t>(model.nq()) + 1, 0) {
-    assign(links, cost_name);
-  }
+  LinkSet(const Model& model, const std::vector<int>& links, const std::string& cost_name);
 
   bool contains(int link) const {
     return link >= 1 && link < static_cast<int>(member_.size()) && member_[static_cast<size_t>(link)] != 0;
   }
 
   // Replaces the set; on an unknown link it throws and leaves the set unchanged.
-  void assign(const std::vector<int>& links, const std::string& cost_name) {
-    const int n = static_cast<int>(member_.size()) - 1;
-    for (int link : links)
-      if (link < 1 || link > n)
-        detail::throwCostArgument(cost_name, "link " + std::to_string(link) + " in the set of links (γ_set) is not a moving link 1.." +
-                                                 std::to_string(n));
-    for (char& m : member_) m = 0;
-    for (int link : links) member_[static_cast<size_t>(link)] = 1;
-  }
+  void assign(const std::vector<int>& links, const std::string& cost_name);
 
  private:
   std::vector<char> member_;  // n + 1, member_[k] for link k (0 = the base, never a member)

@@ -1,0 +1,64 @@
+// See cfmpc/ocp/costs/control_cost.hpp.
+
+#include "cfmpc/ocp/costs/control_cost.hpp"
+
+#include <limits>
+
+namespace cfmpc {
+
+ControlCost ControlCost::withConstantReference(double weight, const Eigen::VectorXd& reference) {
+  ControlCost cost(weight, static_cast<int>(reference.size()), false);
+  cost.setReference(reference);
+  return cost;
+}
+
+ControlCost ControlCost::withGravityReference(const Model& model, double weight) {
+  ControlCost cost(weight, model.nv(), true);
+  cost.reference_.setZero(model.nv());
+  return cost;
+}
+
+void ControlCost::setReference(const Eigen::VectorXd& reference) {
+  if (gravity_reference_) detail::throwCostArgument(name(), "u₀ is the gravity torque g(q); it has no constant reference to set");
+  detail::requireSize(name(), "reference control", reference.size(), residualSize());
+  detail::requireFinite(name(), "reference control", reference);
+  reference_ = reference;
+}
+
+std::unique_ptr<CostData> ControlCost::createData(const Model& model, int nu) const {
+  detail::requireSize(name(), "control dimension", nu, residualSize());
+  if (gravity_reference_) detail::requireSize(name(), "model velocity dimension (u₀ = g(q))", model.nv(), residualSize());
+  auto data = Cost::createData(model, nu);
+  data->residual_du.setIdentity();
+  return data;
+}
+
+double ControlCost::calc(CostData& data, const NodeState& node) const {
+  if (node.u == nullptr || (gravity_reference_ && node.gravity_torque == nullptr)) {
+    data.residual.setConstant(std::numeric_limits<double>::quiet_NaN());
+  } else if (gravity_reference_) {
+    data.residual = *node.u - *node.gravity_torque;
+  } else {
+    data.residual = *node.u - reference_;
+  }
+  data.value = weight() * data.residual.squaredNorm();
+  return data.value;
+}
+
+void ControlCost::calcDiff(CostData& data, const NodeState& node, double scale, ActionData& out) const {
+  const double w = 2.0 * weight() * scale;
+  out.Lu += w * data.residual;
+  out.Luu.diagonal().array() += w;
+  if (!gravity_reference_) return;
+  const Eigen::Index n = node.q.size();
+  if (node.gravity_torque_dq == nullptr) {
+    data.residual_dq.setConstant(std::numeric_limits<double>::quiet_NaN());
+  } else {
+    data.residual_dq = -*node.gravity_torque_dq;
+  }
+  out.Lx.head(n).noalias() += w * data.residual_dq.transpose() * data.residual;
+  out.Lxu.topRows(n) += w * data.residual_dq.transpose();
+  out.Lxx.topLeftCorner(n, n).noalias() += w * data.residual_dq.transpose() * data.residual_dq;
+}
+
+}  // namespace cfmpc
