@@ -8,6 +8,9 @@ file(RELATIVE_PATH CFMPC_LIB_DIR_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_I
 function(cfmpc_add_benchmark name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE cfmpc::cfmpc benchmark::benchmark)
+  # The benchmark OCP and its MPC protocol (docs/benchmark-ocp.md), which the tests pin down too:
+  # tests/support/benchmark_ocp.hpp and mpc_protocol.hpp, included as "support/...".
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     CFMPC_SOURCE_MODEL_DIR="${CFMPC_SOURCE_MODEL_DIR}"
     CFMPC_INSTALLED_MODEL_DIR_FROM_BIN="${CFMPC_MODEL_DIR_FROM_BIN}")

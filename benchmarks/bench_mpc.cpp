@@ -1,6 +1,6 @@
 // The MPC update as the closed loop runs it, cfmpc::Controller::update (references, contact feedback
 // into springs, the warm start, Box-FDDP), replayed on recorded closed-loop inputs:
-//   BM_MpcUpdate/contacts:0..2           the benchmark OCP's protocol (benchmark-ocp.md), one Box-FDDP
+//   BM_MpcUpdate/contacts:0..2           the benchmark OCP's protocol (docs/benchmark-ocp.md), one Box-FDDP
 //                                        iteration per update;
 //   BM_MpcUpdateConverged/contacts:0..2  the same, solved to the stopping tolerance 5e-5 (≤ 10 iterations);
 //   BM_MpcUpdateScenario/obstacle|hybrid every update of the scenario's closed loop, its own settings.
@@ -28,7 +28,7 @@
 #include "cfmpc/scenario/scenario_runner.hpp"
 #include "model_path.hpp"
 #include "repetitions.hpp"
-#include "mpc_protocol.hpp"
+#include "support/mpc_protocol.hpp"
 
 namespace {
 

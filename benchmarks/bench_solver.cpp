@@ -1,4 +1,4 @@
-// Box-FDDP on the benchmark OCP of ../shared/reference/benchmark-ocp.md (benchmark_ocp.hpp), with 0,
+// Box-FDDP on the benchmark OCP of docs/benchmark-ocp.md (tests/support/benchmark_ocp.hpp), with 0,
 // 1 and 2 contacts: one node's calc and calcDiff, one solver iteration, and solves run to the
 // stopping tolerance from a cold start and warm-started as the MPC protocol does. Counters report
 // iterations per solve.
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/solver/box_fddp.hpp"
 #include "model_path.hpp"
+#include "support/benchmark_ocp.hpp"
 
 namespace {
 

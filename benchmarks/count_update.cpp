@@ -1,4 +1,4 @@
-// Runs the MPC protocol of cfmpc_bench_mpc (mpc_protocol.hpp) deterministically, for
+// Runs the MPC protocol of cfmpc_bench_mpc (tests/support/mpc_protocol.hpp) deterministically, for
 // scripts/count-instructions.sh: records one episode of 300 updates in closed loop, then replays
 // updates 1..299 through a fresh Controller primed with update 0 (the episode's cold start), each
 // inside countedUpdate(), the one function callgrind collects (--toggle-collect). Prints the number
@@ -11,7 +11,7 @@
 #include <string>
 
 #include "model_path.hpp"
-#include "mpc_protocol.hpp"
+#include "support/mpc_protocol.hpp"
 
 namespace {
 

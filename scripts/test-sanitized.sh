@@ -27,8 +27,8 @@ fi
 # code these already run, so that CI stays within its time (docs/notes/sanitizers.md).
 test_binaries=(
   test_model_urdf test_scenario_loader
-  cfmpc_solver_box_qp_test cfmpc_solver_box_fddp_test test_contact_dynamics_action
-  test_controller_faults test_controller_eigen_no_malloc test_real_time_runner test_sim_simulator
+  test_solver_box_qp test_solver_box_fddp test_ocp_contact_dynamics_action
+  test_mpc_controller_faults test_mpc_controller_eigen_no_malloc test_mpc_real_time_runner test_sim_simulator
   test_estimation_momentum_observer test_estimation_nonnegative_least_squares test_estimation_contact_particle_filter
   test_sim_proprioceptive_feedback
 )

@@ -52,15 +52,19 @@ add_test(NAME IncludeLayers.CatchPlantedViolations
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-include-layers.sh --self-test)
 set_tests_properties(IncludeLayers.FollowTheArchitecture IncludeLayers.CatchPlantedViolations PROPERTIES LABELS layers)
 
+# One folder per layer of include/cfmpc/ that has logic to test (docs/ARCHITECTURE.md, "Tests"), in
+# the order of the layers; each binary is test_<layer>_<name>.
+add_subdirectory(spatial)
 add_subdirectory(model)
 add_subdirectory(dynamics)
-add_subdirectory(install)
-add_subdirectory(ocp)
+add_subdirectory(core)
 add_subdirectory(solver)
+add_subdirectory(ocp)
+add_subdirectory(mpc)
 add_subdirectory(estimation)
 add_subdirectory(sim)
-add_subdirectory(mpc)
-add_subdirectory(scenarios)
+add_subdirectory(scenario)
+add_subdirectory(install)
 # The MuJoCo plant (cfmpc::mujoco), where MuJoCo is found; without it these tests are not built, and
 # the configure step says so.
 if(CFMPC_HAVE_MUJOCO)

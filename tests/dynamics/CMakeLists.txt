@@ -1,14 +1,15 @@
 cfmpc_add_test(test_dynamics_derivatives test_derivatives.cpp)
 cfmpc_add_test(test_dynamics_identities test_identities.cpp)
+cfmpc_add_test(test_dynamics_coriolis_transpose test_coriolis_transpose.cpp)
 
 # Against Orocos KDL (reference chain built from the URDF by tests/reference/kdl_chain.cpp).
 find_package(orocos_kdl REQUIRED)
-cfmpc_add_test(test_against_kdl test_against_kdl.cpp ${PROJECT_SOURCE_DIR}/tests/reference/kdl_chain.cpp
+cfmpc_add_test(test_dynamics_against_kdl test_against_kdl.cpp ${PROJECT_SOURCE_DIR}/tests/reference/kdl_chain.cpp
   LIBS ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
-target_include_directories(test_against_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_include_directories(test_dynamics_against_kdl PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
 # Against MuJoCo, if installed (it reads the URDF with its own parser).
 find_package(mujoco QUIET)
 if(mujoco_FOUND)
-  cfmpc_add_test(test_against_mujoco test_against_mujoco.cpp LIBS mujoco::mujoco)
+  cfmpc_add_test(test_dynamics_against_mujoco test_against_mujoco.cpp LIBS mujoco::mujoco)
 endif()

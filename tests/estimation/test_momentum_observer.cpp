@@ -1,7 +1,8 @@
-// The momentum observer (estimation/momentum_observer.hpp) and its Cᵀ v (dynamics/coriolis_transpose.hpp)
-// on the LWR: Cᵀ v against Ṁ v − C v by finite differences; on an arm simulated here, the residual's
-// discrete first-order response to a constant τ_ext and its smallness in free motion, each within the
-// bound of the discretisation; the settings' checks and the refusal of non-finite samples.
+// The momentum observer (estimation/momentum_observer.hpp) on the LWR: on an arm simulated here, the
+// residual's discrete first-order response to a constant τ_ext and its smallness in free motion, each
+// within the bound of the discretisation; the settings' checks and the refusal of non-finite samples.
+// The Cᵀ v it needs (dynamics/coriolis_transpose.hpp) is tested in
+// tests/dynamics/test_coriolis_transpose.cpp.
 
 #include <gtest/gtest.h>
 
@@ -18,8 +19,6 @@
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/model/urdf.hpp"
-#include "support/finite_difference.hpp"
-#include "support/random_states.hpp"
 
 namespace cfmpc {
 namespace {
@@ -31,43 +30,6 @@ Eigen::VectorXd coriolisTransposeTimesVelocity(const Model& model, Data& data, c
   Eigen::VectorXd out(model.nv());
   cfmpc::coriolisTransposeTimesVelocity(model, data, q, v, out);
   return out;
-}
-
-// Ṁ v − C v = Cᵀ v (Ṁ = C + Cᵀ), Ṁ v by central differences of the CRBA along v. With ε = 1e-6 and
-// the LWR's |M| of order one, the difference's truncation is O(ε²) ≈ 1e-12 and its rounding
-// O(1e-16 / ε) ≈ 1e-10 per entry of M: 1e-6 relative (support/finite_difference.hpp) leaves three
-// orders of margin (measured: 2.5e-9 at worst).
-TEST(CoriolisTranspose, EqualsMassMatrixRateMinusCoriolis) {
-  const Model model = loadUrdf(kLwr);
-  Data data(model);
-  test::RandomStates rnd(model, 11);
-  const double eps = 1e-6;
-  double worst = 0.0;
-  for (int s = 0; s < 100; ++s) {
-    const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector(s < 50 ? 1.0 : 3.0);
-    const Eigen::MatrixXd M_plus = crba(model, data, q + eps * v);
-    const Eigen::MatrixXd M_minus = crba(model, data, q - eps * v);
-    const Eigen::VectorXd Mdot_v = (M_plus - M_minus) / (2.0 * eps) * v;
-    const Eigen::VectorXd C_v = nonLinearEffects(model, data, q, v) - gravityTorque(model, data, q);
-    const Eigen::VectorXd expected = Mdot_v - C_v;
-    const double error = test::relativeError(coriolisTransposeTimesVelocity(model, data, q, v), expected);
-    worst = std::max(worst, error);
-    EXPECT_LT(error, 1e-6) << "state " << s;
-  }
-  std::cout << "C^T v against Mdot v - C v: worst relative error " << worst << "\n";
-}
-
-// Cᵀ(q, v) v is quadratic in v, and zero at rest.
-TEST(CoriolisTranspose, IsQuadraticInVelocity) {
-  const Model model = loadUrdf(kLwr);
-  Data data(model);
-  test::RandomStates rnd(model, 12);
-  for (int s = 0; s < 20; ++s) {
-    const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector();
-    const Eigen::VectorXd once = coriolisTransposeTimesVelocity(model, data, q, v);
-    EXPECT_LT((coriolisTransposeTimesVelocity(model, data, q, -2.0 * v) - 4.0 * once).norm(), 1e-12 * (1.0 + once.norm()));
-    EXPECT_EQ(coriolisTransposeTimesVelocity(model, data, q, Eigen::VectorXd::Zero(model.nv())).norm(), 0.0);
-  }
 }
 
 // The plant of these tests: M q̈ + C q̇ + g = τ + τ_ext by classical Runge–Kutta at h = Δ/10 under a

@@ -12,9 +12,9 @@
 #include <string>
 #include <vector>
 
-#include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/mpc/controller.hpp"
+#include "support/benchmark_ocp.hpp"
 
 namespace cfmpc::test {
 

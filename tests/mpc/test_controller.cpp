@@ -8,12 +8,12 @@
 #include <cmath>
 #include <functional>
 
-#include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
-#include "mpc_protocol.hpp"
 #include "cfmpc/model/effort_limits.hpp"
 #include "cfmpc/mpc/controller.hpp"
+#include "support/benchmark_ocp.hpp"
 #include "support/count_allocations.hpp"
+#include "support/mpc_protocol.hpp"
 
 namespace cfmpc {
 namespace {
@@ -352,7 +352,7 @@ TEST(Controller, UpdateAllocatesNothing) {
 }
 #endif  // CFMPC_TEST_NO_ALLOCATION_COUNTING
 
-// The benchmark's MPC protocol (benchmarks/mpc_protocol.hpp) with both springs, warm-started as the
+// The benchmark's MPC protocol (tests/support/mpc_protocol.hpp) with both springs, warm-started as the
 // protocol says (the previous solution as it was) and as the scenarios do (moved forward by the
 // elapsed 1 ms). The barrier's curvature steps from 0 to 2c at b λ_max and the solution keeps some
 // nodes just below it, so a Gauss–Newton model built there sees no barrier and its full step can

@@ -1,6 +1,6 @@
-// Runtime faults (issue 7, item 2): for each one the controller returns a status saying what
-// happened and a command that is finite and within the torque limits, and the next good input
-// recovers normal operation. Every case runs the same way, at a fixed measured state (the arm at
+// Runtime faults, what a controller on a robot must survive: for each one it returns a status
+// saying what happened and a command that is finite and within the torque limits, and the next good
+// input recovers normal operation. Every case runs the same way, at a fixed measured state (the arm at
 // rest at the benchmark configuration, 6 N of feedback on link 3):
 //   20 good updates, 1 ms apart (a warm solution, a spring on link 3), the fault at 20 ms, a good
 //   update at 21 ms (the recovery);

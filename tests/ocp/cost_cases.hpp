@@ -1,5 +1,6 @@
 #pragma once
-// Every cost term in every configuration the tests exercise, from one list (STYLE.md item 9), and
+// Every cost term in every configuration the tests exercise, from one list so that the numdiff test
+// (test_costs.cpp) and the allocation test (test_cost_allocation.cpp) cover the same cases, and
 // the random node each is evaluated at: q within the joint limits, v and u random, and spring
 // contacts built from random contact feedback at that q via SpringContact::fromFeedback, so each
 // contact's force at the node is the feedback force λ̃, whose magnitude the case chooses.

@@ -22,7 +22,7 @@ struct ActionCase {
   // On Fx. One-sided, the ramp's third derivative (≈ 1/s² with s = 20 N / k_env = 5.7 mm) makes the
   // central difference's truncation (h |J|)² φ'''/6 ≈ (5e-5 m)² · 3e4 m⁻² / 6 ≈ 1e-5 of φ' ≈ ½; a
   // missing φ' (−K J instead of −φ' K J) moves Fx by ≥ 1e-2 of its scale. The ramp's slope itself
-  // is checked to 1e-6 in tests/ocp/test_spring_contact.cpp, the costs on it in test_costs.
+  // is checked to 1e-6 in tests/ocp/test_spring_contact.cpp, the costs on it in test_costs.cpp.
   double tolerance = 1e-6;
 };
 std::ostream& operator<<(std::ostream& os, const ActionCase& c) { return os << c.name; }

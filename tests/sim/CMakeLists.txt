@@ -6,6 +6,6 @@ cfmpc_add_test(test_sim_proprioceptive_feedback test_proprioceptive_feedback.cpp
 
 # Counts heap allocations by interposing malloc, which needs glibc and no sanitizer runtime.
 if(CFMPC_CAN_COUNT_ALLOCATIONS)
-  cfmpc_add_test(test_sim_allocation test_simulator_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp
+  cfmpc_add_test(test_sim_simulator_allocation test_simulator_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp
     LABELS allocation)
 endif()

@@ -1,8 +1,8 @@
-# Solver layer (paper §III-B): box-QP, shooting problem, Box-FDDP.
+# Solver layer (paper §III-B): box-QP, Box-FDDP, the warm start.
 
-cfmpc_add_test(cfmpc_solver_box_qp_test test_box_qp.cpp)
-cfmpc_add_test(cfmpc_solver_problem_test test_shooting_problem.cpp)
-cfmpc_add_test(cfmpc_solver_box_fddp_test
+cfmpc_add_test(test_solver_box_qp test_box_qp.cpp)
+cfmpc_add_test(test_solver_warm_start test_warm_start.cpp)
+cfmpc_add_test(test_solver_box_fddp
   test_box_fddp_lqr.cpp
   test_box_fddp_pendulum.cpp
   test_box_fddp_weakness.cpp)
@@ -11,16 +11,17 @@ cfmpc_add_test(cfmpc_solver_box_fddp_test
 # Eigen's own check (EIGEN_RUNTIME_NO_MALLOC with assertions forced on, see the source).
 # The counting one interposes malloc, which no sanitizer runtime tolerates.
 if(CFMPC_CAN_COUNT_ALLOCATIONS)
-  cfmpc_add_test(cfmpc_solver_no_allocation_test test_box_fddp_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp
+  cfmpc_add_test(test_solver_box_fddp_allocation test_box_fddp_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp
     LABELS allocation)
 endif()
-cfmpc_add_test(cfmpc_solver_eigen_no_malloc_test test_box_fddp_eigen_no_malloc.cpp)
-target_compile_definitions(cfmpc_solver_eigen_no_malloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+cfmpc_add_test(test_solver_box_fddp_eigen_no_malloc test_box_fddp_eigen_no_malloc.cpp)
+target_compile_definitions(test_solver_box_fddp_eigen_no_malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
-# The LWR benchmark OCP (benchmarks/benchmark_ocp.hpp), issue 4 (e).
-cfmpc_add_test(test_solver_lwr test_box_fddp_lwr.cpp)
-target_include_directories(test_solver_lwr PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+# Box-FDDP on the robot: the benchmark OCP (docs/benchmark-ocp.md, built by
+# tests/support/benchmark_ocp.hpp) with 0, 1 and 2 contacts, cold and warm.
+cfmpc_add_test(test_solver_box_fddp_lwr test_box_fddp_lwr.cpp)
 
-# The backward pass's Euler-structured products against the dense ones (issue 6's speed pass).
-cfmpc_add_test(test_solver_euler_structure test_box_fddp_euler_structure.cpp)
-target_include_directories(test_solver_euler_structure PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+# The backward pass's Euler-structured products (solver/detail/backward_pass_kernels.hpp), which
+# replace dense ones for speed, against those dense products, and the solver with and without them on
+# the benchmark OCP.
+cfmpc_add_test(test_solver_box_fddp_euler_structure test_box_fddp_euler_structure.cpp)

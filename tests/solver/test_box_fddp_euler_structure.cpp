@@ -7,9 +7,9 @@
 
 #include <random>
 
-#include "benchmark_ocp.hpp"
 #include "cfmpc/solver/box_fddp.hpp"
 #include "cfmpc/solver/detail/backward_pass_kernels.hpp"
+#include "support/benchmark_ocp.hpp"
 
 namespace cfmpc {
 namespace {

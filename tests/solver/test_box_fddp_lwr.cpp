@@ -1,4 +1,4 @@
-// Box-FDDP on the LWR: the benchmark OCP (T = 5, Δt = 25 ms, benchmarks/benchmark_ocp.hpp) with 0, 1
+// Box-FDDP on the LWR: the benchmark OCP (T = 5, Δt = 25 ms, tests/support/benchmark_ocp.hpp) with 0, 1
 // and 2 spring contacts. From a feasible cold start (the rollout of gravity compensation) the cost
 // falls at every iteration, every control stays inside the torque box, and the stopping tolerance is
 // reached; a warm start from that solution, after the state moved as in one MPC step, needs fewer
@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/solver/box_fddp.hpp"
+#include "support/benchmark_ocp.hpp"
 
 namespace cfmpc {
 namespace {

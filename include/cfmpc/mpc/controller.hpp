@@ -32,7 +32,7 @@ enum class WarmStart {
   // Moved forward by the time elapsed since it was computed, as a fraction of a node, by linear
   // interpolation between nodes: the scenarios' choice (README.md, "Concepts").
   Interpolated,
-  // As it was: the MPC protocol of ../shared/reference/benchmark-ocp.md, on which it is also the
+  // As it was: the MPC protocol of docs/benchmark-ocp.md, on which it is also the
   // closer guess (its first stopping criterion is the smaller one, benchmarks/README.md).
   PreviousSolution,
 };

@@ -24,10 +24,11 @@ add_test(NAME ScenarioBinary.BadFileExitsWithTheMessage
                  "-DEXPECTED=key 'world.obstacles.0.material.stiffness': expected a finite number > 0 N/m, or mujoco_default, got '-100'"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bad_file_test.cmake)
 
-# The soak (issue 7, item 7): hybrid.yaml with random human presses, a simulated minute here; the
-# full run is `cfmpc_soak --minutes 10 --seed 1` (docs/notes/soak.md).
-cfmpc_add_test(test_soak test_soak.cpp LIBS cfmpc::scenario LABELS soak)
-target_compile_definitions(test_soak PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
+# The soak, a long closed loop that must stay sound (no NaN, only good statuses, bounded press
+# forces and memory): hybrid.yaml with random human presses, a simulated minute here; the full run is
+# `cfmpc_soak --minutes 10 --seed 1` (docs/notes/soak.md).
+cfmpc_add_test(test_scenario_soak test_soak.cpp LIBS cfmpc::scenario LABELS soak)
+target_compile_definitions(test_scenario_soak PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 add_executable(cfmpc_soak soak_main.cpp)
 target_link_libraries(cfmpc_soak PRIVATE cfmpc::scenario)
 target_include_directories(cfmpc_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,8 +1,9 @@
 #pragma once
-// The MPC protocol of ../shared/reference/benchmark-ocp.md run through cfmpc::Controller, the closed
-// loop's own update: episodes of 300 updates from x₀, each applying u₀ for 1 ms to a plant, the
-// next update warm-started by the controller from its previous solution. Shared by cfmpc_bench_mpc
-// (timing) and cfmpc_count_update (instruction counts) so that both replay the same updates.
+// The MPC protocol of docs/benchmark-ocp.md run through cfmpc::Controller, the closed loop's own
+// update: episodes of 300 updates from x₀, each applying u₀ for 1 ms to a plant, the next update
+// warm-started by the controller from its previous solution. Shared by cfmpc_bench_mpc (timing) and
+// cfmpc_count_update (instruction counts) so that both replay the same updates, and by
+// tests/mpc/test_controller.cpp, which checks the controller on it.
 
 #include <cstdio>
 #include <cstdlib>
@@ -10,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "benchmark_ocp.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/mpc/controller.hpp"
+#include "support/benchmark_ocp.hpp"
 
 namespace cfmpc::bench {
 

@@ -1,7 +1,8 @@
 #pragma once
-// The benchmark OCP of ../shared/reference/benchmark-ocp.md, the problem a peer (Crocoddyl 3.0.1 +
-// Pinocchio 3.7) was timed on, rebuilt here so that the comparison is on the same work. Its weights
-// are written ½ w ‖r‖² there; cfmpc's costs are c ‖r‖², so c = w / 2 throughout.
+// The benchmark OCP of docs/benchmark-ocp.md, the problem a peer (Crocoddyl 3.0.1 + Pinocchio 3.7.0)
+// was timed on, built here so that the comparison is on the same work; the reference problem the
+// tests pin down (tests/solver, tests/mpc) and the benchmarks time (benchmarks/). Its weights are
+// written ½ w ‖r‖² there; cfmpc's costs are c ‖r‖², so c = w / 2 throughout.
 
 #include <memory>
 #include <string>

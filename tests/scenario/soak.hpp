@@ -1,9 +1,9 @@
 #pragma once
-// A soak of the hybrid scenario (issue 7, item 7): examples/scenarios/hybrid.yaml, its wall contact
-// and its circle laps repeated for as long as asked, lock-step, with random human presses on random
-// links, on the scenario's plant (makePlant) through the Plant interface, watched every control
-// period through RunOptions::observer. Used by test_soak.cpp (short) and by cfmpc_soak
-// (soak_main.cpp, the full 10 minutes).
+// A soak of the hybrid scenario, for what only a long run shows (drift, growth, a rare bad update):
+// examples/scenarios/hybrid.yaml, its wall contact and its circle laps repeated for as long as
+// asked, lock-step, with random human presses on random links, on the scenario's plant (makePlant)
+// through the Plant interface, watched every control period through RunOptions::observer. Used by
+// test_soak.cpp (short) and by cfmpc_soak (soak_main.cpp, the full 10 minutes).
 //
 // The presses (fixed seed): one every 8–20 s (start to start), on a link drawn from 2..6, 1–4 s long,
 // by a hand like hybrid.yaml's (a 5 cm sphere of 1000 N/m, 10 N s/m) coming along a random direction
