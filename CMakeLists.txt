@@ -54,6 +54,9 @@ add_library(cfmpc
   src/core/numdiff_action.cpp
   src/core/shooting_problem.cpp
   src/solver/box_fddp.cpp
+  src/solver/solver_status.cpp
+  src/solver/warm_start.cpp
+  src/spatial/inertia.cpp
   src/ocp/contact_dynamics_action.cpp
   src/ocp/contact_feedback_check.cpp
   src/ocp/contact_ocp.cpp

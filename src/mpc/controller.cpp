@@ -303,4 +303,16 @@ void Controller::computePolicyTorque(const Command& command, const Eigen::Ref<co
   cfmpc::computePolicyTorque(*model_, command.torque, command.feedback_gain, command.state, state, state_error_, torque);
 }
 
+const char* toString(ControllerStatus status) {
+  switch (status) {
+    case ControllerStatus::Ok: return "ok";
+    case ControllerStatus::FeedbackRejected: return "feedback rejected";
+    case ControllerStatus::NonFiniteState: return "non-finite state";
+    case ControllerStatus::StateOutOfRange: return "state out of range";
+    case ControllerStatus::InvalidReference: return "invalid reference";
+    case ControllerStatus::SolverFailed: return "solver failed";
+  }
+  return "unknown";
+}
+
 }  // namespace cfmpc

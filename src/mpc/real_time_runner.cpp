@@ -281,4 +281,16 @@ RealTimeStatistics RealTimeRunner::statistics() const {
   return s;
 }
 
+const char* toString(ControlStatus status) {
+  switch (status) {
+    case ControlStatus::Solution: return "solution";
+    case ControlStatus::NoSolution: return "no solution yet";
+    case ControlStatus::StaleSolution: return "stale solution";
+    case ControlStatus::ControllerFault: return "controller fault";
+    case ControlStatus::NonFiniteState: return "non-finite state";
+    case ControlStatus::InvalidSize: return "invalid size";
+  }
+  return "unknown";
+}
+
 }  // namespace cfmpc

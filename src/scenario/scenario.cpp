@@ -771,4 +771,12 @@ Scenario loadScenarioFromString(const std::string& yaml, const std::string& sour
   return fromTree(root, source_name, overrides);
 }
 
+const char* toString(PlantEngine engine) { return engine == PlantEngine::Builtin ? "builtin" : "mujoco"; }
+
+const char* toString(UpdateMode mode) { return mode == UpdateMode::LockStep ? "lock_step" : "real_time"; }
+
+const char* toString(FeedbackMode mode) {
+  return mode == FeedbackMode::GroundTruth ? "ground_truth" : mode == FeedbackMode::Estimator ? "estimator" : "proprioceptive";
+}
+
 }  // namespace cfmpc

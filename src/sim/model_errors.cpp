@@ -21,6 +21,12 @@ void checkJointVector(const Model& model, const Eigen::VectorXd& values, const c
 
 }  // namespace
 
+Inertia ModelErrors::scaled(Inertia inertia) const {
+  inertia.mass *= mass_scale;
+  inertia.rotational_inertia *= mass_scale;
+  return inertia;
+}
+
 void ModelErrors::validate(const Model& model, const std::string& where) const {
   checkJointVector(model, joint_damping, "joint_damping", where);
   checkJointVector(model, armature, "armature", where);

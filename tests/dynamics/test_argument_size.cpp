@@ -83,11 +83,7 @@ TEST(ArgumentSizeDeathTest, EveryEntryPointAbortsNamingTheWrongArgument) {
   };
   for (const WrongCall& c : calls) EXPECT_DEATH(c.call(), c.message) << c.message;
 }
-#else
-TEST(ArgumentSizeDeathTest, EveryEntryPointAbortsNamingTheWrongArgument) {
-  GTEST_SKIP() << "NDEBUG: the size checks are compiled out (a debug or sanitizer build runs this test)";
-}
-#endif
+#endif  // NDEBUG: the checks are compiled out, so there is nothing to die of (scripts/test-sanitized.sh runs this)
 
 }  // namespace
 }  // namespace cfmpc

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "cfmpc/dynamics/crba.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"

@@ -94,17 +94,7 @@ enum class ControllerStatus {
 // The number of ControllerStatus values, for counts indexed by status.
 constexpr int kControllerStatusCount = static_cast<int>(ControllerStatus::SolverFailed) + 1;
 
-inline const char* toString(ControllerStatus status) {
-  switch (status) {
-    case ControllerStatus::Ok: return "ok";
-    case ControllerStatus::FeedbackRejected: return "feedback rejected";
-    case ControllerStatus::NonFiniteState: return "non-finite state";
-    case ControllerStatus::StateOutOfRange: return "state out of range";
-    case ControllerStatus::InvalidReference: return "invalid reference";
-    case ControllerStatus::SolverFailed: return "solver failed";
-  }
-  return "unknown";
-}
+const char* toString(ControllerStatus status);
 
 struct Command {
   explicit Command(int nv)

@@ -75,17 +75,7 @@ enum class ControlStatus {
   InvalidSize,      // x is not 2n or the torque is not n: nothing written
 };
 
-inline const char* toString(ControlStatus status) {
-  switch (status) {
-    case ControlStatus::Solution: return "solution";
-    case ControlStatus::NoSolution: return "no solution yet";
-    case ControlStatus::StaleSolution: return "stale solution";
-    case ControlStatus::ControllerFault: return "controller fault";
-    case ControlStatus::NonFiniteState: return "non-finite state";
-    case ControlStatus::InvalidSize: return "invalid size";
-  }
-  return "unknown";
-}
+const char* toString(ControlStatus status);
 
 // What the MPC thread publishes after each update.
 struct RealTimeSolution {

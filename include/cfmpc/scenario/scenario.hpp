@@ -106,15 +106,9 @@ Scenario loadScenario(const std::string& path, const std::vector<std::string>& o
 Scenario loadScenarioFromString(const std::string& yaml, const std::string& source_name,
                                 const std::vector<std::string>& overrides = {});
 
-inline const char* toString(PlantEngine engine) { return engine == PlantEngine::Builtin ? "builtin" : "mujoco"; }
-
-inline const char* toString(UpdateMode mode) {
-  return mode == UpdateMode::LockStep ? "lock_step" : "real_time";
-}
-
-// The names feedback.mode takes in a scenario file.
-inline const char* toString(FeedbackMode mode) {
-  return mode == FeedbackMode::GroundTruth ? "ground_truth" : mode == FeedbackMode::Estimator ? "estimator" : "proprioceptive";
-}
+// The names plant.engine, update_mode and feedback.mode take in a scenario file.
+const char* toString(PlantEngine engine);
+const char* toString(UpdateMode mode);
+const char* toString(FeedbackMode mode);
 
 }  // namespace cfmpc

@@ -28,11 +28,7 @@ struct ModelErrors {
   bool hasMassErrors() const { return mass_scale != 1.0 || payload_mass != 0.0; }
 
   // A body's inertia with mass_scale applied (its centre of mass stays).
-  Inertia scaled(Inertia inertia) const {
-    inertia.mass *= mass_scale;
-    inertia.rotational_inertia *= mass_scale;
-    return inertia;
-  }
+  Inertia scaled(Inertia inertia) const;
   // The payload as a point mass in the frame of the link that carries payload_frame; `link` is set to
   // that link (1..n). After validate().
   Inertia payload(const Model& model, int& link) const;

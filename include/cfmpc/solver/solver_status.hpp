@@ -14,18 +14,7 @@ enum class SolverStatus {
   InvalidInitialGuess,  // the guess has the wrong number of nodes or wrong vector sizes
 };
 
-inline const char* toString(SolverStatus status) {
-  switch (status) {
-    case SolverStatus::Converged: return "converged";
-    case SolverStatus::MaxIterations: return "max iterations";
-    case SolverStatus::TimeBudget: return "time budget";
-    case SolverStatus::LineSearchFailed: return "line search failed";
-    case SolverStatus::RegularizationLimit: return "regularization limit";
-    case SolverStatus::NonFinite: return "non-finite";
-    case SolverStatus::InvalidInitialGuess: return "invalid initial guess";
-  }
-  return "unknown";
-}
+const char* toString(SolverStatus status);
 
 // Wall time per phase of one solve, in seconds.
 struct SolverTimings {

@@ -11,11 +11,6 @@ namespace cfmpc {
 // xs_t ← xs_t+1 (t < T), us_t ← us_t+1 (t < T−1); xs_T and us_T−1 keep their values. Copies into
 // existing storage, so no allocation. A node whose control size differs from its successor's keeps
 // its own control.
-inline void shiftHorizon(std::vector<Eigen::VectorXd>& xs, std::vector<Eigen::VectorXd>& us) {
-  for (size_t t = 0; t + 1 < xs.size(); ++t)
-    if (xs[t].size() == xs[t + 1].size()) xs[t] = xs[t + 1];
-  for (size_t t = 0; t + 1 < us.size(); ++t)
-    if (us[t].size() == us[t + 1].size()) us[t] = us[t + 1];
-}
+void shiftHorizon(std::vector<Eigen::VectorXd>& xs, std::vector<Eigen::VectorXd>& us);
 
 }  // namespace cfmpc

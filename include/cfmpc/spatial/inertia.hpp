@@ -3,7 +3,6 @@
 // all expressed in one frame.
 
 #include <Eigen/Core>
-#include <Eigen/Eigenvalues>
 
 #include "cfmpc/spatial/cross.hpp"
 #include "cfmpc/spatial/transform.hpp"
@@ -86,19 +85,6 @@ struct OriginInertia {
 // Why an inertia is not physical, or nullptr: mass ≥ 0, and for a body with mass its rotational
 // inertia must be symmetric positive definite with principal moments obeying the triangle
 // inequality (I_a + I_b ≥ I_c), which any real mass distribution does.
-inline const char* inertiaDefect(const Inertia& inertia) {
-  if (!(inertia.mass >= 0.0)) return "negative (or NaN) mass";
-  const Eigen::Matrix3d& I = inertia.rotational_inertia;
-  if (!I.allFinite()) return "non-finite inertia tensor";
-  if (!I.isApprox(I.transpose())) return "asymmetric inertia tensor";
-  if (inertia.mass == 0.0 && I.isZero(0.0)) return nullptr;
-  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
-  if (!(moments.minCoeff() > 0.0)) return "inertia tensor is not positive definite";
-  const double tolerance = 1e-9 * moments.sum();
-  if (moments(0) + moments(1) < moments(2) - tolerance)
-    return "principal moments break the triangle inequality";
-  if (inertia.mass == 0.0) return "rotational inertia without mass";
-  return nullptr;
-}
+const char* inertiaDefect(const Inertia& inertia);
 
 }  // namespace cfmpc
