@@ -1,0 +1,100 @@
+#pragma once
+// The arm's gravity as it really is, identified from the torque its model's gravity misses: the
+// errors of the masses and first moments of some links (dynamics/gravity_regressor.hpp), for an
+// unknown payload (the flange's link) or links heavier than the datasheet (every link). A sample is
+// a configuration q and the gravity error e(q) = g_true(q) − g(q) there, which is
+//  - at rest: the measured joint torque less the model's g(q) (an industrial arm's load-data
+//    determination: a few static poses);
+//  - in free motion: −τ̂ of a momentum observer driven by the applied torque, less what the fed-back
+//    contacts explain (estimation/disturbance_estimator.hpp).
+// e = Y(q) Δφ is linear in the parameters' errors Δφ, so the estimate is the least-squares one with a
+// Gaussian prior Δφ ~ N(0, Σ₀) (ridge): in the directions the samples do not excite (a first moment
+// along a joint's axis, say, which gravity never sees at those configurations) it stays at the prior's
+// zero, where it changes no torque the samples could check. Kept in information form, the memory of
+// the online mode forgets toward the prior, never below it, so that the estimate cannot wind up in
+// a direction that motion stops exciting:
+//     Λ ← f Λ + (1 − f) Λ₀ + Yᵀ Y / σ²,   η ← f η + Yᵀ e / σ²,   Δφ = Λ⁻¹ η,   f = e^(−elapsed/memory).
+// A static identification is memory 0 (f = 1): every sample weighs alike.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <vector>
+
+#include "cfmpc/model/data.hpp"
+#include "cfmpc/model/model.hpp"
+
+namespace cfmpc {
+
+struct GravityParameterSettings {
+  // The links whose mass and first moment are identified (1..n, each once): {n} for a payload at the
+  // flange, 1..n for every link's. Not empty.
+  std::vector<int> links;
+  double mass_prior = 2.0;     // σ [kg] of each link's mass error before any sample: a payload's range
+  double moment_prior = 0.2;   // σ [kg m] of each first-moment error: 2 kg within 10 cm
+  double torque_noise = 0.1;   // σ [N m] of a sample's error on each joint
+  double memory = 0.0;         // [s] of the online estimate; 0: samples never forgotten (static)
+};
+
+// A payload (or a link's mass error) as a point mass: its mass and center, link frame.
+struct PayloadEstimate {
+  int link = 0;
+  double mass = 0.0;                                  // [kg]
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   // [m], the first moment over the mass (0 if the mass is)
+  double mass_sigma = 0.0;                            // [kg], the estimate's standard deviation
+  Eigen::Vector3d moment_sigma = Eigen::Vector3d::Zero();  // [kg m], of the first moment m c
+};
+
+class GravityParameterEstimator {
+ public:
+  // Throws std::invalid_argument naming a bad setting: links empty, repeated or outside 1..n, a prior
+  // or noise not finite and > 0, a memory not finite and ≥ 0.
+  GravityParameterEstimator(const Model& model, const GravityParameterSettings& settings);
+
+  // Back to the prior: Δφ = 0.
+  void reset();
+
+  // One sample: the gravity error e [N m] (nv) at q (nq); `elapsed` [s] since the previous sample, what
+  // the memory forgets (ignored when memory is 0). A non-finite sample is refused (returns false) and
+  // changes nothing. No allocation.
+  bool add(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& gravity_error,
+           double elapsed = 0.0) noexcept;
+
+  // Δφ: (Δm, Δh) per link of settings().links, in their order [kg, kg m].
+  const Eigen::VectorXd& parameters() const { return parameters_; }
+  // Σ = Λ⁻¹, the estimate's covariance (allocates: not for the real-time path).
+  Eigen::MatrixXd covariance() const;
+  // The gravity error the estimate predicts at q, Y(q) Δφ [N m] (nv). No allocation.
+  const Eigen::VectorXd& gravityError(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  // The error of links()[i] as a point mass (allocates).
+  PayloadEstimate payload(size_t i) const;
+
+  int samples() const { return samples_; }
+  const GravityParameterSettings& settings() const { return settings_; }
+  const Model& model() const { return model_; }
+
+ private:
+  void solve();
+
+  Model model_;
+  GravityParameterSettings settings_;
+  Data data_;
+  Eigen::MatrixXd regressor_;         // nv x p, Y(q) of the last sample or prediction
+  Eigen::MatrixXd prior_information_;  // p x p, Λ₀ = Σ₀⁻¹ (diagonal)
+  Eigen::MatrixXd information_;        // p x p, Λ
+  Eigen::VectorXd information_vector_;  // p, η
+  Eigen::VectorXd parameters_;         // p, Δφ
+  Eigen::VectorXd prediction_;         // nv, Y(q) Δφ
+  Eigen::LLT<Eigen::MatrixXd> factor_;  // of Λ
+  int samples_ = 0;
+};
+
+// A static identification: the estimate after every sample (q_i, e_i) with settings.memory 0.
+// Throws std::invalid_argument on samples of the wrong sizes or not finite.
+struct GravitySample {
+  Eigen::VectorXd q;              // nq [rad]
+  Eigen::VectorXd gravity_error;  // nv [N m], g_true(q) − g(q)
+};
+GravityParameterEstimator identifyGravityParameters(const Model& model, GravityParameterSettings settings,
+                                                    const std::vector<GravitySample>& samples);
+
+}  // namespace cfmpc

@@ -1,0 +1,130 @@
+// See cfmpc/estimation/gravity_parameter_estimator.hpp.
+
+#include "cfmpc/estimation/gravity_parameter_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "cfmpc/dynamics/gravity_regressor.hpp"
+#include "cfmpc/dynamics/kinematics.hpp"
+
+namespace cfmpc {
+namespace {
+
+void checkSettings(const Model& model, const GravityParameterSettings& s) {
+  const auto positive = [](double value, const char* name, const char* unit) {
+    if (!(std::isfinite(value) && value > 0.0))
+      throw std::invalid_argument(std::string("GravityParameterSettings: ") + name + " = " + std::to_string(value) +
+                                  ", expected finite and > 0 " + unit);
+  };
+  if (s.links.empty()) throw std::invalid_argument("GravityParameterSettings: links is empty, expected links of 1.." +
+                                                   std::to_string(model.nq()));
+  for (size_t i = 0; i < s.links.size(); ++i) {
+    if (s.links[i] < 1 || s.links[i] > model.nq())
+      throw std::invalid_argument("GravityParameterSettings: links[" + std::to_string(i) + "] = " +
+                                  std::to_string(s.links[i]) + ", expected 1.." + std::to_string(model.nq()));
+    if (std::count(s.links.begin(), s.links.end(), s.links[i]) > 1)
+      throw std::invalid_argument("GravityParameterSettings: link " + std::to_string(s.links[i]) + " is listed twice");
+  }
+  positive(s.mass_prior, "mass_prior", "kg");
+  positive(s.moment_prior, "moment_prior", "kg m");
+  positive(s.torque_noise, "torque_noise", "N m");
+  if (!(std::isfinite(s.memory) && s.memory >= 0.0))
+    throw std::invalid_argument("GravityParameterSettings: memory = " + std::to_string(s.memory) +
+                                " s, expected finite and >= 0 (0: no forgetting)");
+}
+
+}  // namespace
+
+GravityParameterEstimator::GravityParameterEstimator(const Model& model, const GravityParameterSettings& settings)
+    : model_(model), settings_(settings), data_(model_) {
+  checkSettings(model_, settings_);
+  const Eigen::Index p = 4 * static_cast<Eigen::Index>(settings_.links.size());
+  regressor_ = Eigen::MatrixXd::Zero(model_.nv(), p);
+  prior_information_ = Eigen::MatrixXd::Zero(p, p);
+  for (Eigen::Index i = 0; i < p; ++i) {
+    const double sigma = i % 4 == 0 ? settings_.mass_prior : settings_.moment_prior;
+    prior_information_(i, i) = 1.0 / (sigma * sigma);
+  }
+  information_ = prior_information_;
+  information_vector_ = Eigen::VectorXd::Zero(p);
+  parameters_ = Eigen::VectorXd::Zero(p);
+  prediction_ = Eigen::VectorXd::Zero(model_.nv());
+  factor_ = Eigen::LLT<Eigen::MatrixXd>(p);
+  reset();
+}
+
+void GravityParameterEstimator::reset() {
+  information_ = prior_information_;
+  information_vector_.setZero();
+  parameters_.setZero();
+  samples_ = 0;
+}
+
+void GravityParameterEstimator::solve() {
+  factor_.compute(information_);
+  parameters_ = information_vector_;
+  factor_.solveInPlace(parameters_);
+}
+
+bool GravityParameterEstimator::add(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                    const Eigen::Ref<const Eigen::VectorXd>& gravity_error, double elapsed) noexcept {
+  if (q.size() != model_.nq() || gravity_error.size() != model_.nv() || !q.allFinite() || !gravity_error.allFinite() ||
+      !(std::isfinite(elapsed) && elapsed >= 0.0))
+    return false;
+  if (settings_.memory > 0.0) {
+    const double f = std::exp(-elapsed / settings_.memory);
+    information_ = f * information_ + (1.0 - f) * prior_information_;
+    information_vector_ *= f;
+  }
+  forwardKinematics(model_, data_, q);
+  gravityRegressor(model_, data_, settings_.links, regressor_);
+  const double weight = 1.0 / (settings_.torque_noise * settings_.torque_noise);
+  information_.noalias() += weight * regressor_.transpose() * regressor_;
+  information_vector_.noalias() += weight * regressor_.transpose() * gravity_error;
+  solve();
+  ++samples_;
+  return true;
+}
+
+Eigen::MatrixXd GravityParameterEstimator::covariance() const {
+  return factor_.solve(Eigen::MatrixXd::Identity(information_.rows(), information_.cols()));
+}
+
+const Eigen::VectorXd& GravityParameterEstimator::gravityError(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  forwardKinematics(model_, data_, q);
+  gravityRegressor(model_, data_, settings_.links, regressor_);
+  prediction_.noalias() = regressor_ * parameters_;
+  return prediction_;
+}
+
+PayloadEstimate GravityParameterEstimator::payload(size_t i) const {
+  PayloadEstimate out;
+  out.link = settings_.links.at(i);
+  const Eigen::Index at = 4 * static_cast<Eigen::Index>(i);
+  out.mass = parameters_(at);
+  const Eigen::Vector3d moment = parameters_.segment<3>(at + 1);
+  out.center = out.mass != 0.0 ? Eigen::Vector3d(moment / out.mass) : Eigen::Vector3d::Zero();
+  const Eigen::MatrixXd sigma = covariance();
+  out.mass_sigma = std::sqrt(sigma(at, at));
+  for (int k = 0; k < 3; ++k) out.moment_sigma(k) = std::sqrt(sigma(at + 1 + k, at + 1 + k));
+  return out;
+}
+
+GravityParameterEstimator identifyGravityParameters(const Model& model, GravityParameterSettings settings,
+                                                    const std::vector<GravitySample>& samples) {
+  settings.memory = 0.0;
+  GravityParameterEstimator estimator(model, settings);
+  for (size_t i = 0; i < samples.size(); ++i)
+    if (!estimator.add(samples[i].q, samples[i].gravity_error))
+      throw std::invalid_argument("identifyGravityParameters: sample " + std::to_string(i) + " has q of size " +
+                                  std::to_string(samples[i].q.size()) + " and an error of size " +
+                                  std::to_string(samples[i].gravity_error.size()) + ", expected " +
+                                  std::to_string(model.nq()) + " and " + std::to_string(model.nv()) +
+                                  ", all finite");
+  return estimator;
+}
+
+}  // namespace cfmpc
