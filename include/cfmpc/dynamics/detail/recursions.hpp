@@ -116,6 +116,17 @@ inline void subtractPointForces(Data& data, PointForces forces) {
   }
 }
 
+// Column k of M (and its transpose, row k) above the diagonal and on it: M_ik = S_iᵀ I^c_k S_k for
+// i ≤ k, from data.inertia_times_axis[k] = I^c_k S_k.
+inline void fillMassMatrixColumn(Data& data, int k) {
+  const auto K = static_cast<size_t>(k);
+  for (int i = 1; i <= k; ++i) {
+    const double Mik = data.motion_subspace[static_cast<size_t>(i)].dot(data.inertia_times_axis[K]);
+    data.M(i - 1, k - 1) = Mik;
+    data.M(k - 1, i - 1) = Mik;
+  }
+}
+
 // Backward composite-inertia pass filling data.M (both triangles); assumes placements are current.
 inline void compositeInertiaPass(Data& data) {
   for (int k = data.n; k >= 1; --k) {
@@ -123,11 +134,7 @@ inline void compositeInertiaPass(Data& data) {
     data.subtree_inertia[K] = OriginInertia::of(data.link_inertia_world[K]);
     if (k < data.n) data.subtree_inertia[K] += data.subtree_inertia[K + 1];
     data.inertia_times_axis[K] = data.subtree_inertia[K] * data.motion_subspace[K];
-    for (int i = 1; i <= k; ++i) {
-      const double Mik = data.motion_subspace[static_cast<size_t>(i)].dot(data.inertia_times_axis[K]);
-      data.M(i - 1, k - 1) = Mik;
-      data.M(k - 1, i - 1) = Mik;
-    }
+    fillMassMatrixColumn(data, k);
   }
 }
 

@@ -95,13 +95,7 @@ inline void rneaDerivativesBackward(Data& data, PointForces forces, bool composi
       data.dtau_dq(i - 1, k - 1) = dq;
       data.dtau_dv(i - 1, k - 1) = 2.0 * data.inertia_times_axis[I].dot(S_dot) + data.coriolis_t_times_axis[I].dot(S);
     }
-    if (!composite_inertia_current) {
-      for (int i = 1; i <= k; ++i) {
-        const double Mik = data.motion_subspace[static_cast<size_t>(i)].dot(data.inertia_times_axis[K]);
-        data.M(i - 1, k - 1) = Mik;
-        data.M(k - 1, i - 1) = Mik;
-      }
-    }
+    if (!composite_inertia_current) fillMassMatrixColumn(data, k);
   }
 }
 
