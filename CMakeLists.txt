@@ -46,6 +46,7 @@ add_library(cfmpc
   src/dynamics/crba.cpp
   src/dynamics/forward_dynamics.cpp
   src/dynamics/forward_dynamics_derivatives.cpp
+  src/dynamics/gravity_regressor.cpp
   src/dynamics/kinematics.cpp
   src/dynamics/rnea.cpp
   src/dynamics/rnea_derivatives.cpp
@@ -60,6 +61,7 @@ add_library(cfmpc
   src/ocp/contact_dynamics_action.cpp
   src/ocp/contact_feedback_check.cpp
   src/ocp/contact_ocp.cpp
+  src/ocp/known_joint_torque.cpp
   src/ocp/contact_set.cpp
   src/ocp/cost.cpp
   src/ocp/costs/contact_force_barrier_cost.cpp
@@ -80,6 +82,8 @@ add_library(cfmpc
   src/mpc/real_time_runner.cpp
   src/mpc/reference_trajectory.cpp
   src/estimation/contact_particle_filter.cpp
+  src/estimation/disturbance_estimator.cpp
+  src/estimation/gravity_parameter_estimator.cpp
   src/estimation/link_surface.cpp
   src/estimation/momentum_observer.cpp
   src/estimation/nonnegative_least_squares.cpp

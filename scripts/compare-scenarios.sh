@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs the paper's two scenarios (each with and without contact feedback) with two builds of
 # cfmpc_scenario, each on its own source tree's scenario files, and compares their summary.json
-# (without its two wall-clock fields) and log.csv (without its solve_time_ms column) byte for byte.
+# (without its wall-clock fields) and log.csv (without its solve_time_ms column) byte for byte.
 # Exits 1 if any differs. For a change that must not change the figures (a restructuring):
 #
 #   git worktree add /tmp/base <commit> && cmake -S /tmp/base -B /tmp/base/build && cmake --build /tmp/base/build --target cfmpc_scenario
@@ -15,7 +15,9 @@ all=0
 source_of() { sed -n 's/^CMAKE_HOME_DIRECTORY:INTERNAL=//p' "$1/CMakeCache.txt"; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-strip_summary() { grep -v '"solve_time_median_ms"\|"solve_time_max_ms"' "$1"; }
+# Without the wall-clock fields, and without the offset-free MPC's "disturbance" section, which an
+# older build does not write (the commas of the lines before it dropped alike on both sides).
+strip_summary() { grep -v '"solve_time_median_ms"\|"solve_time_max_ms"\|^  "disturbance"' "$1" | sed 's/,$//'; }
 strip_log() {  # drop the solve_time_ms column
   awk -F, -v OFS=, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "solve_time_ms") c = i }
                     { line = ""; for (i = 1; i <= NF; ++i) if (i != c) line = line (line == "" ? "" : OFS) $i; print line }' "$1"

@@ -106,6 +106,16 @@ world:
         - {time: 28.0, position: [0.089, 0.085, 0.597]}
         - {time: 30.5, position: [0.089, 0.40, 0.597]}
 
+# The offset-free MPC (docs/notes/model-errors.md), off: the robot's loop would estimate from the
+# joint torque sensors what the controller's model of the links gets wrong (an unknown tool or
+# payload on the flange's link) and the controller predict with it. It holds the paper's figures
+# with 1 kg at the flange, but makes other arms worse than none (README.md, "Model errors").
+disturbance:
+  enabled: false
+  gravity_links: [7]
+  payload_link: 7
+  learn_in_contact: true  # the MCP-EP-like channel's force is the truth with 0.01 N of noise
+
 feedback:
   mode: estimator               # MCP-EP: 2.2 kHz, 0.16 cm / 0.01 N with one contact; 0.6 kHz, 1.08 cm / 2 N with two
   seed: 1

@@ -66,6 +66,16 @@ world:
       half_extents: [0.05, 0.15, 0.0225]
       material: {stiffness: 1.0e4, damping: 50.0}
 
+# The offset-free MPC (docs/notes/model-errors.md), off: the robot's loop would estimate from the
+# joint torque sensors what the controller's model of the links gets wrong (an unknown tool or
+# payload on the flange's link) and the controller predict with it. It holds the paper's figures
+# with 1 kg at the flange, but makes other arms worse than none (README.md, "Model errors").
+disturbance:
+  enabled: false
+  gravity_links: [7]
+  payload_link: 7
+  learn_in_contact: true  # the MCP-EP-like channel's force is the truth with 0.01 N of noise
+
 feedback:
   mode: estimator               # MCP-EP's published rates, latency and noise (the channel's defaults)
   seed: 1

@@ -28,8 +28,19 @@ void checkSettings(const Model& model, const GravityParameterSettings& s) {
     if (std::count(s.links.begin(), s.links.end(), s.links[i]) > 1)
       throw std::invalid_argument("GravityParameterSettings: link " + std::to_string(s.links[i]) + " is listed twice");
   }
-  positive(s.mass_prior, "mass_prior", "kg");
-  positive(s.moment_prior, "moment_prior", "kg m");
+  if (!(std::isfinite(s.mass_tolerance) && s.mass_tolerance >= 0.0))
+    throw std::invalid_argument("GravityParameterSettings: mass_tolerance = " + std::to_string(s.mass_tolerance) +
+                                ", expected finite and >= 0");
+  if (!(std::isfinite(s.center_tolerance) && s.center_tolerance >= 0.0))
+    throw std::invalid_argument("GravityParameterSettings: center_tolerance = " + std::to_string(s.center_tolerance) +
+                                " m, expected finite and >= 0");
+  if (s.payload_link != 0 && std::find(s.links.begin(), s.links.end(), s.payload_link) == s.links.end())
+    throw std::invalid_argument("GravityParameterSettings: payload_link = " + std::to_string(s.payload_link) +
+                                ", expected 0 (none) or one of the identified links");
+  if (s.payload_link != 0) {
+    positive(s.payload_mass_prior, "payload_mass_prior", "kg");
+    positive(s.payload_moment_prior, "payload_moment_prior", "kg m");
+  }
   positive(s.torque_noise, "torque_noise", "N m");
   if (!(std::isfinite(s.memory) && s.memory >= 0.0))
     throw std::invalid_argument("GravityParameterSettings: memory = " + std::to_string(s.memory) +
@@ -44,14 +55,27 @@ GravityParameterEstimator::GravityParameterEstimator(const Model& model, const G
   const Eigen::Index p = 4 * static_cast<Eigen::Index>(settings_.links.size());
   regressor_ = Eigen::MatrixXd::Zero(model_.nv(), p);
   prior_information_ = Eigen::MatrixXd::Zero(p, p);
-  for (Eigen::Index i = 0; i < p; ++i) {
-    const double sigma = i % 4 == 0 ? settings_.mass_prior : settings_.moment_prior;
-    prior_information_(i, i) = 1.0 / (sigma * sigma);
+  for (size_t i = 0; i < settings_.links.size(); ++i) {
+    const int link = settings_.links[i];
+    const Inertia& inertia = model_.link(link).inertia;
+    const bool payload = link == settings_.payload_link;
+    const double tolerance = settings_.mass_tolerance;
+    const double mass = std::hypot(tolerance * inertia.mass, payload ? settings_.payload_mass_prior : 0.0);
+    const double moment = std::hypot(tolerance * (inertia.mass * inertia.com.norm() + inertia.mass * settings_.center_tolerance),
+                                     payload ? settings_.payload_moment_prior : 0.0);
+    if (!(mass > 0.0 && moment > 0.0))
+      throw std::invalid_argument("GravityParameterSettings: link " + std::to_string(link) + " (mass " +
+                                  std::to_string(inertia.mass) + " kg) has no prior: a massless link needs it as payload_link");
+    const Eigen::Index at = 4 * static_cast<Eigen::Index>(i);
+    prior_information_(at, at) = 1.0 / (mass * mass);
+    for (int k = 1; k < 4; ++k) prior_information_(at + k, at + k) = 1.0 / (moment * moment);
   }
   information_ = prior_information_;
   information_vector_ = Eigen::VectorXd::Zero(p);
   parameters_ = Eigen::VectorXd::Zero(p);
   prediction_ = Eigen::VectorXd::Zero(model_.nv());
+  sigma_ = Eigen::VectorXd::Zero(p);
+  unit_ = Eigen::VectorXd::Zero(p);
   factor_ = Eigen::LLT<Eigen::MatrixXd>(p);
   reset();
 }
@@ -60,6 +84,7 @@ void GravityParameterEstimator::reset() {
   information_ = prior_information_;
   information_vector_.setZero();
   parameters_.setZero();
+  solve();
   samples_ = 0;
 }
 
@@ -67,6 +92,13 @@ void GravityParameterEstimator::solve() {
   factor_.compute(information_);
   parameters_ = information_vector_;
   factor_.solveInPlace(parameters_);
+  // Σ_ii = ‖L⁻¹ e_i‖² for Λ = L Lᵀ.
+  for (Eigen::Index i = 0; i < sigma_.size(); ++i) {
+    unit_.setZero();
+    unit_(i) = 1.0;
+    factor_.matrixL().solveInPlace(unit_);
+    sigma_(i) = unit_.norm();
+  }
 }
 
 bool GravityParameterEstimator::add(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -94,9 +126,14 @@ Eigen::MatrixXd GravityParameterEstimator::covariance() const {
 }
 
 const Eigen::VectorXd& GravityParameterEstimator::gravityError(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  return gravityErrorOf(q, parameters_);
+}
+
+const Eigen::VectorXd& GravityParameterEstimator::gravityErrorOf(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                                const Eigen::Ref<const Eigen::VectorXd>& parameters) noexcept {
   forwardKinematics(model_, data_, q);
   gravityRegressor(model_, data_, settings_.links, regressor_);
-  prediction_.noalias() = regressor_ * parameters_;
+  prediction_.noalias() = regressor_ * parameters;
   return prediction_;
 }
 

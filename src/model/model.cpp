@@ -56,6 +56,13 @@ Model Model::withLinkInertia(int k, const Inertia& inertia) const {
   return copy;
 }
 
+bool Model::setLinkInertia(int k, const Inertia& inertia) noexcept {
+  if (k < 1 || k > nq() || inertiaDefect(inertia) != nullptr || !(inertia.mass > 0.0) || !inertia.com.allFinite())
+    return false;
+  links_[static_cast<size_t>(k)].inertia = inertia;
+  return true;
+}
+
 ModelBuilder::ModelBuilder(std::string model_name, std::string base_name) {
   model_.name_ = std::move(model_name);
   Link base;

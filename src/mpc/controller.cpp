@@ -32,7 +32,7 @@ void computePolicyTorque(const Model& model, const Eigen::Ref<const Eigen::Vecto
 
 Controller::Controller(std::shared_ptr<const Model> model, const ControllerSettings& settings,
                        std::shared_ptr<const ReferenceTrajectory> references)
-    : model_(std::move(model)),
+    : model_(model ? std::make_shared<Model>(*model) : nullptr),
       settings_(settings),
       references_(std::move(references)),
       data_(model_ ? *model_ : throw std::invalid_argument("Controller: null model")),
@@ -86,6 +86,7 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerSetti
 
 void Controller::safeCommand(ControllerStatus status) {
   gravityTorque(*model_, data_, last_accepted_q_);
+  if (const Eigen::VectorXd* known = ocp_->knownJointTorque().ifActive()) data_.gravity_torque -= *known;
   clampToEffortLimits(*model_, data_.gravity_torque, command_.torque);
   command_.feedback_gain.setZero();
   command_.state.head(model_->nq()) = last_accepted_q_;
@@ -256,6 +257,18 @@ bool Controller::plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_sta
 
 const Command& Controller::update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state,
                                   Span<ContactFeedback> feedback) noexcept {
+  return solve(t, measured_state, feedback, nullptr);
+}
+
+const Command& Controller::update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state,
+                                  Span<ContactFeedback> feedback,
+                                  const Eigen::Ref<const Eigen::VectorXd>& known_torque) noexcept {
+  return solve(t, measured_state, feedback, &known_torque);
+}
+
+const Command& Controller::solve(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state,
+                                 Span<ContactFeedback> feedback,
+                                 const Eigen::Ref<const Eigen::VectorXd>* known_torque) noexcept {
   const auto start = std::chrono::steady_clock::now();
   const int nq = model_->nq();
   const auto finish = [&](ControllerStatus status) -> const Command& {
@@ -269,6 +282,11 @@ const Command& Controller::update(double t, const Eigen::Ref<const Eigen::Vector
   command_.iterations = 0;
   if (measured_state.size() != nq + model_->nv() || !measured_state.allFinite() || !std::isfinite(t))
     return finish(ControllerStatus::NonFiniteState);
+  if (known_torque == nullptr) {
+    ocp_->knownJointTorque().clear();
+  } else if (!ocp_->knownJointTorque().set(*known_torque)) {
+    return finish(ControllerStatus::NonFiniteState);
+  }
   if (!plausible(measured_state)) return finish(ControllerStatus::StateOutOfRange);
   if (has_accepted_state_) previous_q_ = last_accepted_q_;
   else previous_q_ = measured_state.head(nq);

@@ -326,10 +326,11 @@ void MujocoPlant::State::applyModelErrors() {
   }
   // As withMassErrors does to cfmpc's links, on MuJoCo's bodies: the scale on every body welded to a
   // moving link, the payload into the body of its link.
-  if (e.mass_scale != 1.0)
-    for (int b = 1; b < m->nbody; ++b)
-      if (link_of_body[static_cast<size_t>(b)] >= 1 && m->body_mass[b] > 0.0)
-        setBodyInertia(m.get(), b, e.scaled(bodyInertia(m.get(), b)));
+  for (int b = 1; b < m->nbody; ++b) {
+    const int link = link_of_body[static_cast<size_t>(b)];
+    if (link >= 1 && m->body_mass[b] > 0.0 && e.massScaleOf(link) != 1.0)
+      setBodyInertia(m.get(), b, e.scaled(bodyInertia(m.get(), b), link));
+  }
   if (e.payload_mass > 0.0) {
     int link = 0;
     const Inertia payload = e.payload(model, link);

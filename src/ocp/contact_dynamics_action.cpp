@@ -17,7 +17,8 @@ ContactDynamicsData::ContactDynamicsData(const Model& model, int nu, bool with_g
       node(model, with_gravity_torque),
       dynamics(model),
       contact_torque_dq(Eigen::MatrixXd::Zero(model.nv(), model.nv())),
-      control(Eigen::VectorXd::Zero(nu)) {
+      control(Eigen::VectorXd::Zero(nu)),
+      torque(Eigen::VectorXd::Zero(model.nv())) {
   point_forces.reserve(static_cast<size_t>(model.nq()));
   euler.acceleration_dx = Eigen::MatrixXd::Zero(model.nv(), 2 * model.nv());
   euler.acceleration_du = Eigen::MatrixXd::Zero(model.nv(), nu);
@@ -25,10 +26,12 @@ ContactDynamicsData::ContactDynamicsData(const Model& model, int nu, bool with_g
 
 ContactDynamicsAction::ContactDynamicsAction(std::shared_ptr<const Model> model,
                                              std::shared_ptr<const ContactSet> contacts, double time_step,
-                                             NodeKind kind, EulerIntegrator integrator)
+                                             NodeKind kind, EulerIntegrator integrator,
+                                             std::shared_ptr<const KnownJointTorque> known_torque)
     : ActionModel(model ? model->nq() + model->nv() : 0, model ? model->nv() : 0),
       model_(std::move(model)),
       contacts_(std::move(contacts)),
+      known_torque_(std::move(known_torque)),
       time_step_(time_step),
       kind_(kind),
       integrator_(integrator) {
@@ -36,6 +39,10 @@ ContactDynamicsAction::ContactDynamicsAction(std::shared_ptr<const Model> model,
   if (contacts_->numLinks() != model_->nq())
     throw std::invalid_argument("ContactDynamicsAction: contact set has " + std::to_string(contacts_->numLinks()) +
                                 " link slots, model '" + model_->name() + "' has " + std::to_string(model_->nq()));
+  if (known_torque_ && known_torque_->torque().size() != model_->nv())
+    throw std::invalid_argument("ContactDynamicsAction: the known joint torque has size " +
+                                std::to_string(known_torque_->torque().size()) + ", model '" + model_->name() +
+                                "' has " + std::to_string(model_->nv()) + " joints");
   if (kind_ == NodeKind::Running && !(time_step_ > 0.0 && std::isfinite(time_step_)))
     throw std::invalid_argument("ContactDynamicsAction: time step must be positive and finite, got " +
                                 std::to_string(time_step_));
@@ -84,7 +91,11 @@ void ContactDynamicsAction::calc(ActionData& data, const Eigen::Ref<const Eigen:
   d.point_forces.clear();
   for (const ContactState& c : d.node.contacts())
     d.point_forces.push_back(PointForce{c.contact->link, c.contact->point_in_link, c.force});
-  d.dynamics_ok = x.allFinite() && u.allFinite() && forwardDynamics(*model_, d.dynamics, q, v, u, d.point_forces);
+  const Eigen::VectorXd* known = knownTorque();
+  if (known) d.torque = u + *known;
+  d.dynamics_ok = x.allFinite() && u.allFinite() &&
+                  forwardDynamics(*model_, d.dynamics, q, v, known ? Eigen::Ref<const Eigen::VectorXd>(d.torque) : u,
+                                  d.point_forces);
   if (!d.dynamics_ok) {
     d.xnext.setConstant(std::numeric_limits<double>::quiet_NaN());
     d.cost = std::numeric_limits<double>::quiet_NaN();
@@ -99,7 +110,7 @@ void ContactDynamicsAction::calc(ActionData& data, const Eigen::Ref<const Eigen:
     d.xnext.tail(nv) = v + dt * d.dynamics.ddq;
   }
   d.control = u;
-  d.cost = dt * sumCosts(d, d.node.state(*model_, q, v, &d.control));
+  d.cost = dt * sumCosts(d, d.node.state(*model_, q, v, &d.control, known));
   if (!std::isfinite(d.cost) || !d.xnext.allFinite()) d.cost = std::numeric_limits<double>::quiet_NaN();
 }
 
@@ -150,7 +161,7 @@ void ContactDynamicsAction::calcDiff(ActionData& data, const Eigen::Ref<const Ei
 
   clearCostDerivatives(d);
   d.control = u;
-  const NodeState node = d.node.state(*model_, q, v, &d.control);
+  const NodeState node = d.node.state(*model_, q, v, &d.control, knownTorque());
   for (size_t i = 0; i < costs_.size(); ++i) costs_[i]->calcDiff(*d.costs[i], node, dt, d);
 }
 

@@ -12,16 +12,17 @@ ContactOcp::ContactOcp(std::shared_ptr<const Model> model, const ContactOcpSetti
   if (settings_.horizon < 1)
     throw std::invalid_argument("ContactOcp: horizon T must be ≥ 1, got " + std::to_string(settings_.horizon));
   contacts_ = std::make_shared<ContactSet>(model_->nq());
+  known_torque_ = std::make_shared<KnownJointTorque>(model_->nv());
   node_costs_.resize(static_cast<size_t>(settings_.horizon) + 1);
   std::vector<std::shared_ptr<const ActionModel>> running;
   for (int t = 0; t < settings_.horizon; ++t) {
     auto node = std::make_shared<ContactDynamicsAction>(model_, contacts_, settings_.time_step, NodeKind::Running,
-                                                        settings_.integrator);
+                                                        settings_.integrator, known_torque_);
     addCosts(*node, node_costs_[static_cast<size_t>(t)], settings_.running, false);
     running.push_back(node);
   }
   auto terminal = std::make_shared<ContactDynamicsAction>(model_, contacts_, settings_.time_step, NodeKind::Terminal,
-                                                          settings_.integrator);
+                                                          settings_.integrator, known_torque_);
   addCosts(*terminal, node_costs_.back(), settings_.terminal, true);
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(model_->nq() + model_->nv());
   problem_ = std::make_unique<ShootingProblem>(x0, std::move(running), terminal);

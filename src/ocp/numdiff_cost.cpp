@@ -86,7 +86,7 @@ double NumDiffCost::perturb(NumDiffCostData& data, const NodeState& node, Eigen:
 
 NodeState NumDiffCost::stateAt(NumDiffCostData& data, const NodeState& node, bool derivatives) const {
   data.workspace.evaluate(model_, contacts_, data.q, derivatives);
-  return data.workspace.state(model_, data.q, data.v, node.u != nullptr ? &data.u : nullptr);
+  return data.workspace.state(model_, data.q, data.v, node.u != nullptr ? &data.u : nullptr, node.known_torque);
 }
 
 void NumDiffCost::analyticGradient(NumDiffCostData& data, const NodeState& node, Eigen::VectorXd& gradient) const {

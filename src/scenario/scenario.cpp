@@ -615,9 +615,56 @@ void readPhases(const Field& f, const Model& model, Scenario& s) {
   }
 }
 
+// disturbance: the offset-free MPC's estimate of the torque the model does not explain
+// (estimation/disturbance_estimator.hpp); present and enabled, the runner feeds it to the controller.
+void readDisturbance(const Field& f, const Model& model, Scenario& s) {
+  f.expectMap({"enabled", "observer_gain", "gravity_links", "payload_link", "mass_tolerance", "center_tolerance",
+               "payload_mass_prior", "payload_moment_prior", "torque_noise", "memory", "remainder_time_constant",
+               "tare_time", "contact_hold", "surprise", "learning_speed", "output_time_constant", "significance",
+               "learn_in_contact", "learn_after_tare"});
+  DisturbanceEstimatorSettings& d = s.disturbance;
+  s.disturbance_estimation = f.has("enabled") ? f["enabled"].boolean() : true;
+  if (f.has("observer_gain")) {
+    d.observer.gain = f["observer_gain"].positive(" 1/s");
+    if (d.observer.gain * s.plant.control_period >= 1.0)
+      f["observer_gain"].fail("a gain < " + std::to_string(std::lround(1.0 / s.plant.control_period)) +
+                              " 1/s (gain × control period < 1)");
+  }
+  if (f.has("gravity_links")) d.gravity.links = readLinks(f["gravity_links"], model);
+  for (size_t i = 0; i < d.gravity.links.size(); ++i)
+    if (std::count(d.gravity.links.begin(), d.gravity.links.end(), d.gravity.links[i]) > 1)
+      f["gravity_links"].fail("links listed once each");
+  if (f.has("payload_link")) {
+    d.gravity.payload_link = readLink(f["payload_link"], model);
+    if (std::find(d.gravity.links.begin(), d.gravity.links.end(), d.gravity.payload_link) == d.gravity.links.end())
+      f["payload_link"].fail("one of gravity_links");
+  }
+  if (f.has("mass_tolerance")) d.gravity.mass_tolerance = f["mass_tolerance"].nonNegative("");
+  if (f.has("center_tolerance")) d.gravity.center_tolerance = f["center_tolerance"].nonNegative(" m");
+  if (f.has("payload_mass_prior")) d.gravity.payload_mass_prior = f["payload_mass_prior"].positive(" kg");
+  if (f.has("payload_moment_prior")) d.gravity.payload_moment_prior = f["payload_moment_prior"].positive(" kg m");
+  if (f.has("torque_noise")) d.gravity.torque_noise = f["torque_noise"].positive(" N m");
+  if (f.has("memory")) d.gravity.memory = f["memory"].nonNegative(" s");
+  if (f.has("remainder_time_constant")) d.remainder_time_constant = f["remainder_time_constant"].nonNegative(" s");
+  if (f.has("tare_time")) d.tare_time = f["tare_time"].nonNegative(" s");
+  if (f.has("contact_hold")) d.contact_hold = f["contact_hold"].nonNegative(" s");
+  if (f.has("surprise")) d.surprise = f["surprise"].positive(" N m");
+  if (f.has("learning_speed")) d.learning_speed = f["learning_speed"].positive(" rad/s");
+  if (f.has("learn_in_contact")) d.learn_in_contact = f["learn_in_contact"].boolean();
+  // Proprioceptive feedback may miss a contact, which would then be learned as the model's error.
+  d.learn_after_tare = f.has("learn_after_tare") ? f["learn_after_tare"].boolean()
+                                                 : s.plant.feedback.mode != FeedbackMode::Proprioceptive;
+  if (f.has("output_time_constant")) d.output_time_constant = f["output_time_constant"].nonNegative(" s");
+  if (f.has("significance")) d.significance = f["significance"].nonNegative(" standard deviations");
+  d.observer.sample_period = s.plant.control_period;
+  // The proprioceptive channel's tare identifies the same links: one model of the arm for both.
+  if (s.disturbance_estimation) s.plant.feedback.proprioceptive.gravity = d.gravity;
+}
+
 // plant: the engine, its sub-steps, and the model errors only the plant sees (sim/model_errors.hpp).
 void readPlant(const Field& p, const Model& model, Scenario& s) {
-  p.expectMap({"engine", "sub_steps", "joint_damping", "armature", "friction_loss", "mass_scale", "payload", "mujoco"});
+  p.expectMap({"engine", "sub_steps", "joint_damping", "armature", "friction_loss", "mass_scale", "link_mass_scale",
+               "payload", "mujoco"});
   const int n = model.nv();
   if (p.has("engine")) s.plant_engine = p["engine"].choice<PlantEngine>({{"builtin", PlantEngine::Builtin}, {"mujoco", PlantEngine::Mujoco}});
   if (p.has("sub_steps")) s.plant.sub_steps = p["sub_steps"].integerIn(1, PlantSettings::kMaximumSubSteps);
@@ -629,6 +676,13 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
     const std::string expected = "a number in (0, " + shortNumber(ModelErrors::kMaximumMassScale) + "]";
     e.mass_scale = p["mass_scale"].number(expected);
     if (!(e.mass_scale > 0.0 && e.mass_scale <= ModelErrors::kMaximumMassScale)) p["mass_scale"].fail(expected);
+  }
+  if (p.has("link_mass_scale")) {
+    e.link_mass_scale = p["link_mass_scale"].jointValues(n, "");
+    for (int i = 0; i < n; ++i)
+      if (!(e.link_mass_scale(i) > 0.0 && e.link_mass_scale(i) <= ModelErrors::kMaximumMassScale))
+        p["link_mass_scale"].fail("numbers in (0, " + shortNumber(ModelErrors::kMaximumMassScale) + "] (link " +
+                                  std::to_string(i + 1) + "'s is " + shortNumber(e.link_mass_scale(i)) + ")");
   }
   if (p.has("payload")) {
     const Field payload = p["payload"];
@@ -659,8 +713,8 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
 }
 
 Scenario convert(const Field& root, const std::string& file) {
-  root.expectMap({"name", "model", "duration", "initial_q", "initial_v", "controller", "reference", "world", "feedback",
-                  "plant", "metrics", "log_every"});
+  root.expectMap({"name", "model", "duration", "initial_q", "initial_v", "controller", "disturbance", "reference", "world",
+                  "feedback", "plant", "metrics", "log_every"});
   Scenario s;
   s.file = file;
   s.name = root.has("name") ? root["name"].text("a name") : stemOf(file);
@@ -695,6 +749,7 @@ Scenario convert(const Field& root, const std::string& file) {
     }
   }
   if (root.has("plant")) readPlant(root["plant"], model, s);
+  if (root.has("disturbance")) readDisturbance(root["disturbance"], model, s);
   // After the plant: on the built-in one each material must be stable at its sub-step (the
   // simulator's check, here with the key); MuJoCo's contacts are its own (mujoco_plant_settings.hpp).
   SimulatorSettings builtin;

@@ -10,10 +10,12 @@
 #include <iomanip>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <ostream>
 #include <stdexcept>
 #include <vector>
 
+#include "cfmpc/dynamics/gravity_regressor.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
@@ -26,6 +28,34 @@
 
 namespace cfmpc {
 
+namespace {
+
+std::vector<PayloadEstimate> estimatesOf(const GravityParameterEstimator* gravity) {
+  std::vector<PayloadEstimate> out;
+  if (gravity)
+    for (size_t i = 0; i < gravity->settings().links.size(); ++i) out.push_back(gravity->payload(i));
+  return out;
+}
+
+// What the plant's model errors add to each identified link, as a point mass in the link's frame.
+std::vector<PayloadEstimate> truthOf(const Model& model, const ModelErrors& errors, const std::vector<int>& links) {
+  std::vector<PayloadEstimate> out;
+  int payload_link = 0;
+  const Inertia payload = errors.payload_mass > 0.0 ? errors.payload(model, payload_link) : Inertia{};
+  for (int link : links) {
+    Eigen::Vector4d phi = (errors.massScaleOf(link) - 1.0) * gravityParameters(model.link(link).inertia);
+    if (link == payload_link) phi += gravityParameters(payload);
+    PayloadEstimate e;
+    e.link = link;
+    e.mass = phi(0);
+    if (phi(0) != 0.0) e.center = phi.tail<3>() / phi(0);
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace
+
 ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOptions& options) {
   const auto model = std::make_shared<const Model>(plant.model());
   const int nq = model->nq(), nv = model->nv();
@@ -34,6 +64,20 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
   plant.reset(scenario.initial_q, scenario.initial_v);
 
   const double period = plant.controlPeriod();
+  // The offset-free MPC's estimate, updated every period from what the robot measures and commands.
+  std::optional<DisturbanceEstimator> disturbance;
+  if (scenario.disturbance_estimation) {
+    DisturbanceEstimatorSettings settings = scenario.disturbance;
+    settings.observer.sample_period = period;
+    disturbance.emplace(*model, settings);
+    disturbance->reset(scenario.initial_q, scenario.initial_v, 0.0);
+  }
+  std::vector<PayloadEstimate> after_tare;
+  std::pair<long, long> learning_ticks{0, 0};  // after the tare: learning, all
+  const auto update = [&](double t, const Eigen::VectorXd& state, Span<ContactFeedback> feedback) -> const Command& {
+    if (!disturbance) return controller.update(t, state, feedback);
+    return controller.update(t, state, feedback, disturbance->disturbance());
+  };
   const long ticks = std::lround(scenario.duration / period);
   const int ee_frame = model->frameIndex(scenario.controller.ocp.end_effector_frame);
   Data data(*model);
@@ -64,9 +108,23 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
   for (long i = 0; i < ticks; ++i) {
     const double t = static_cast<double>(i) * period;
     x << step->q, step->v;
+    if (disturbance && i > 0) {
+      disturbance->update(t, step->q, step->v, step->report->joint_torque, step->feedback);
+      // The identified payload into the controller's model, its inertia with it; none: the nominal link.
+      if (const int k = disturbance->payload().link; k > 0) {
+        const PayloadEstimate& p = disturbance->payload();
+        const Inertia& nominal = model->link(k).inertia;
+        controller.setLinkInertia(k, p.mass > 0.0 ? nominal + Inertia{p.mass, p.center, Eigen::Matrix3d::Zero()} : nominal);
+      }
+      if (t >= scenario.disturbance.tare_time) {
+        if (learning_ticks.second == 0) after_tare = estimatesOf(disturbance->gravity());
+        ++learning_ticks.second;
+        if (disturbance->learning()) ++learning_ticks.first;
+      }
+    }
     bool updated = false;
     if (scenario.update_mode == UpdateMode::LockStep) {
-      active = controller.update(t, x, step->feedback);
+      active = update(t, x, step->feedback);
       updated = true;
     } else {
       if (pending_ready >= 0 && i >= pending_ready) {
@@ -74,7 +132,7 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
         pending_ready = -1;
       }
       if (pending_ready < 0) {
-        pending = controller.update(t, x, step->feedback);
+        pending = update(t, x, step->feedback);
         const long delay = std::max(1L, static_cast<long>(std::ceil(pending.solve_time / period - 1e-9)));
         pending_ready = i + delay;
         updated = true;
@@ -118,7 +176,16 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
   }
   log.reset();
 
-  const ScenarioSummary summary = metrics.summary();
+  ScenarioSummary summary = metrics.summary();
+  if (disturbance) {
+    DisturbanceSummary& d = summary.disturbance;
+    d.present = true;
+    d.after_tare = after_tare;
+    d.at_end = estimatesOf(disturbance->gravity());
+    d.truth = truthOf(*model, scenario.plant.model_errors, scenario.disturbance.gravity.links);
+    d.final_disturbance = disturbance->disturbance();
+    d.learning_fraction = learning_ticks.second > 0 ? static_cast<double>(learning_ticks.first) / learning_ticks.second : 0.0;
+  }
   if (!dir.empty()) {
     std::ofstream json(dir / "summary.json");
     json << toJson(summary);

@@ -75,7 +75,27 @@ std::string toJson(const ScenarioSummary& s) {
     << ", \"two_contacts\": " << contactCase(a.two_contacts) << ", \"onsets\": " << a.onsets
     << ", \"detected_onsets\": " << a.detected_onsets << ", \"detection_delay_mean_ms\": " << number(a.detection_delay_mean_ms)
     << ", \"detection_delay_max_ms\": " << number(a.detection_delay_max_ms) << ", \"false_contacts\": " << a.false_contacts
-    << ", \"false_contact_time_s\": " << number(a.false_contact_time_s) << "}\n}\n";
+    << ", \"false_contact_time_s\": " << number(a.false_contact_time_s) << "}";
+  const DisturbanceSummary& d = s.disturbance;
+  if (d.present) {
+    const auto links = [&](const std::vector<PayloadEstimate>& estimates) {
+      std::ostringstream o;
+      o << "[";
+      for (size_t i = 0; i < estimates.size(); ++i) {
+        const PayloadEstimate& e = estimates[i];
+        o << (i ? ", " : "") << "{\"link\": " << e.link << ", \"mass_kg\": " << number(e.mass) << ", \"center_m\": ["
+          << number(e.center.x()) << ", " << number(e.center.y()) << ", " << number(e.center.z())
+          << "], \"mass_sigma_kg\": " << number(e.mass_sigma) << "}";
+      }
+      o << "]";
+      return o.str();
+    };
+    j << ",\n  \"disturbance\": {\"after_tare\": " << links(d.after_tare) << ", \"at_end\": " << links(d.at_end)
+      << ", \"truth\": " << links(d.truth) << ", \"final_disturbance_Nm\": [";
+    for (Eigen::Index i = 0; i < d.final_disturbance.size(); ++i) j << (i ? ", " : "") << number(d.final_disturbance(i));
+    j << "], \"learning_fraction\": " << number(d.learning_fraction) << "}";
+  }
+  j << "\n}\n";
   return j.str();
 }
 

@@ -64,6 +64,9 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
     residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
     tare_ = corrected_ = Eigen::VectorXd::Zero(model->nv());
+    if (!p.gravity.links.empty()) gravity_ = std::make_unique<GravityParameterEstimator>(*model, p.gravity);
+    tare_q_ = Eigen::VectorXd::Zero(model->nq());
+    gravity_at_tare_ = gravity_error_ = Eigen::VectorXd::Zero(model->nv());
   }
   const auto slots = [&](Sample& s) { s.contacts.assign(static_cast<size_t>(n), ContactFeedback{}); };
   slots(truth_);
@@ -115,6 +118,7 @@ void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
                                    p.residual_floor * p.residual_floor);
   }
   corrected_ = observer_->residual() - tare_;
+  if (gravity_significant_) corrected_ += gravity_->gravityError(sensed_q_) - gravity_at_tare_;
   localizer_->update(sensed_q_, corrected_, tick - last_estimate_, residual_sigma_);
   last_estimate_ = tick;
   for (const ContactFeedback& c : localizer_->contacts())
@@ -213,14 +217,33 @@ void ContactFeedbackChannel::sense(double time, const JointSensing& joints) {
     sensing_ = true;
     sensing_since_ = time;
     tare_.setZero();
+    tare_q_.setZero();
+    gravity_at_tare_.setZero();
+    if (gravity_) gravity_->reset();
+    gravity_significant_ = false;
     tare_samples_ = 0;
     tared_ = p.tare_time == 0.0;
   }
   if (tared_) return;
   const double since = time - sensing_since_, tolerance = 1e-9 * std::max(1.0, std::abs(time));
-  if (since >= p.observerSettleTime() - tolerance)  // the running mean of the settled residual
-    tare_ += (observer_->residual() - tare_) / static_cast<double>(++tare_samples_);
+  if (since >= p.observerSettleTime() - tolerance) {  // the running mean of the settled residual
+    const double samples = static_cast<double>(++tare_samples_);
+    tare_ += (observer_->residual() - tare_) / samples;
+    tare_q_ += (sensed_q_ - tare_q_) / samples;
+    if (gravity_) {
+      gravity_error_ = -observer_->residual();  // at rest: r = −(g_true − g)
+      gravity_->add(sensed_q_, gravity_error_);
+    }
+  }
   tared_ = since >= p.tare_time - tolerance && tare_samples_ > 0;
+  if (tared_ && gravity_) {
+    // Taken out only where the tare found an error beyond 3 standard deviations, so that a model
+    // without one estimates as it does without the identification.
+    const Eigen::VectorXd& phi = gravity_->parameters();
+    const Eigen::VectorXd& sigma = gravity_->standardDeviations();
+    gravity_significant_ = (phi.array().abs() > 3.0 * sigma.array()).any();
+    gravity_at_tare_ = gravity_->gravityError(tare_q_);
+  }
 }
 
 }  // namespace cfmpc

@@ -21,9 +21,14 @@ void checkJointVector(const Model& model, const Eigen::VectorXd& values, const c
 
 }  // namespace
 
-Inertia ModelErrors::scaled(Inertia inertia) const {
-  inertia.mass *= mass_scale;
-  inertia.rotational_inertia *= mass_scale;
+double ModelErrors::massScaleOf(int link) const {
+  return link_mass_scale.size() ? mass_scale * link_mass_scale(link - 1) : mass_scale;
+}
+
+Inertia ModelErrors::scaled(Inertia inertia, int link) const {
+  const double scale = massScaleOf(link);
+  inertia.mass *= scale;
+  inertia.rotational_inertia *= scale;
   return inertia;
 }
 
@@ -34,6 +39,12 @@ void ModelErrors::validate(const Model& model, const std::string& where) const {
   if (!(std::isfinite(mass_scale) && mass_scale > 0.0 && mass_scale <= kMaximumMassScale))
     throw std::invalid_argument(where + ": mass_scale = " + std::to_string(mass_scale) + ", expected in (0, " +
                                 std::to_string(static_cast<int>(kMaximumMassScale)) + "]");
+  checkJointVector(model, link_mass_scale, "link_mass_scale", where);
+  for (int i = 0; i < link_mass_scale.size(); ++i)
+    if (!(link_mass_scale(i) > 0.0 && link_mass_scale(i) <= kMaximumMassScale))
+      throw std::invalid_argument(where + ": link_mass_scale(" + std::to_string(i) + ") = " +
+                                  std::to_string(link_mass_scale(i)) + ", expected in (0, " +
+                                  std::to_string(static_cast<int>(kMaximumMassScale)) + "]");
   if (!(std::isfinite(payload_mass) && payload_mass >= 0.0))
     throw std::invalid_argument(where + ": payload mass = " + std::to_string(payload_mass) + " kg, expected finite and >= 0");
   if (!payload_center.allFinite()) throw std::invalid_argument(where + ": the payload's center is not finite");
@@ -56,7 +67,7 @@ Inertia ModelErrors::payload(const Model& model, int& link) const {
 Model withMassErrors(const Model& model, const ModelErrors& errors) {
   errors.validate(model, "model errors");
   Model result = model;
-  for (int k = 1; k <= model.nq(); ++k) result = result.withLinkInertia(k, errors.scaled(model.link(k).inertia));
+  for (int k = 1; k <= model.nq(); ++k) result = result.withLinkInertia(k, errors.scaled(model.link(k).inertia, k));
   if (errors.payload_mass > 0.0) {
     int link = 0;
     const Inertia payload = errors.payload(model, link);

@@ -11,3 +11,7 @@ cfmpc_add_test(test_estimation_contact_particle_filter test_contact_particle_fil
 # tests/support/count_allocations.cpp (malloc interposed); where that cannot work (sanitizers, see
 # tests/CMakeLists.txt) the count is compiled out.
 cfmpc_add_counting_test(test_estimation_allocation test_estimation_allocation.cpp)
+
+# The offset-free MPC's estimates: the arm's gravity parameters, and the disturbance it hands on.
+cfmpc_add_test(test_estimation_gravity_parameter_estimator test_gravity_parameter_estimator.cpp)
+cfmpc_add_test(test_estimation_disturbance_estimator test_disturbance_estimator.cpp)

@@ -1,5 +1,6 @@
 // The estimators' updates allocate nothing once built, counted by tests/support/count_allocations:
-// MomentumObserver::update over accepted samples and refused (non-finite) ones;
+// MomentumObserver::update over accepted samples and refused (non-finite) ones; DisturbanceEstimator::
+// update with its gravity identification;
 // ContactParticleFilter::update over runs with 0, 1 and 2 tracked contacts, the runs that find a
 // contact, drop one, and refuse non-finite input.
 
@@ -10,9 +11,12 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/estimation/contact_particle_filter.hpp"
+#include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "support/count_allocations.hpp"
@@ -128,6 +132,45 @@ TEST(ContactParticleFilterAllocation, UpdateAllocatesNothing) {
   }
 #endif
 }
+
+// DisturbanceEstimator::update over the tare and after it, with a payload identified on link 7,
+// the remainder on, a contact fed back for a while (learning held) and a non-finite reading.
+#ifndef CFMPC_TEST_NO_ALLOCATION_COUNTING
+TEST(DisturbanceEstimatorAllocation, UpdateAllocatesNothing) {
+  const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
+  DisturbanceEstimatorSettings settings;
+  settings.gravity.links = {7};
+  settings.gravity.payload_link = 7;
+  settings.remainder_time_constant = 0.5;
+  DisturbanceEstimator estimator(model, settings);
+  Data data(model);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.2).finished();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd tau = gravityTorque(model, data, q) + Eigen::VectorXd::Constant(7, 0.2);
+  forwardKinematics(model, data, q);
+  const std::vector<ContactFeedback> contact{{4, pointPosition(data, 4, Eigen::Vector3d(0.0, 0.06, 0.1)),
+                                             Eigen::Vector3d(0.0, -10.0, 0.0)}};
+  Eigen::VectorXd bad = tau;
+  bad(3) = std::numeric_limits<double>::quiet_NaN();
+  estimator.reset(q, v, 0.0);
+  int learned = 0, refused = 0;
+  long allocations = 0;
+  {
+    test::CountAllocations counter;
+    for (int k = 1; k <= 3000; ++k) {
+      const bool touching = k > 2000 && k < 2500;
+      estimator.update(1e-3 * k, q, v, k == 2700 ? bad : tau,
+                       touching ? Span<ContactFeedback>(contact) : Span<ContactFeedback>());
+      learned += estimator.learning();
+      refused += !estimator.ok();
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(learned, 1000);  // the counted updates learned, and held
+  EXPECT_EQ(refused, 1);
+}
+#endif
 
 }  // namespace
 }  // namespace cfmpc

@@ -71,6 +71,42 @@ TEST(ControllerRealTime, EveryUpdateAllocatesNothingAndThrowsNothing) {
     EXPECT_NE(std::find(seen_status.begin(), seen_status.end(), s), seen_status.end()) << toString(s);
 }
 
+// The offset-free update: a known joint torque each update (changing, and once not finite), and an
+// identified payload's inertia put into the controller's model every tenth update, take the same
+// allocation-free, throw-free path.
+TEST(ControllerRealTime, OffsetFreeUpdatesAllocateNothing) {
+  ControllerRig rig;
+  Eigen::VectorXd d(7), bad = Eigen::VectorXd::Constant(7, std::numeric_limits<double>::quiet_NaN());
+  const Inertia nominal = rig.model->link(7).inertia;
+  const Inertia with_payload = nominal + Inertia{0.8, Eigen::Vector3d(0.0, 0.01, 0.12), Eigen::Matrix3d::Zero()};
+  int non_finite = 0;
+  for (int i = 0; i < 300; ++i) {
+    const ScriptedUpdate step = scriptedUpdate(rig, i);
+    for (int j = 0; j < 7; ++j) d(j) = 0.5 * std::sin(0.01 * i + j);
+    const Command* command = nullptr;
+    bool threw = false, set = true;
+    long allocations = 0;
+    {
+      CountAllocations counter;
+      try {
+        if (i % 10 == 0) set = rig.controller->setLinkInertia(7, i % 20 == 0 ? with_payload : nominal);
+        command = &rig.controller->update(1e-3 * i, step.state, step.feedback, i == 150 ? bad : d);
+      } catch (...) {
+        threw = true;
+      }
+      allocations = counter.count();
+    }
+    ASSERT_FALSE(threw) << "update " << i;
+    EXPECT_TRUE(set) << "update " << i;
+    EXPECT_EQ(allocations, 0) << "update " << i << " (" << step.what << ")";
+    if (i == 150) EXPECT_EQ(command->status, ControllerStatus::NonFiniteState);
+    if (command->status == ControllerStatus::NonFiniteState) ++non_finite;
+    EXPECT_TRUE(rig.withinLimits(command->torque)) << "update " << i;
+    ASSERT_TRUE(rig.plantStep(command->torque)) << "update " << i;
+  }
+  EXPECT_GE(non_finite, 1);
+}
+
 // A solve that fails (a state so fast the rollout overflows, let through by switching off the
 // plausibility check) and a solve cut by its time budget take the same allocation-free path.
 TEST(ControllerRealTime, FailedAndTimeLimitedSolvesAllocateNothing) {

@@ -1,5 +1,6 @@
 // The contact-involved Euler action model (paper eqs. 3–5, 10b, 11) against its numdiff twin, with
-// 0, 1, 2 and 7 spring contacts and both integrators, on random states of the LWR.
+// 0, 1, 2 and 7 spring contacts and both integrators, with and without a known joint torque d̂
+// (ocp/known_joint_torque.hpp), on random states of the LWR.
 
 #include <gtest/gtest.h>
 
@@ -24,6 +25,7 @@ struct ActionCase {
   // missing φ' (−K J instead of −φ' K J) moves Fx by ≥ 1e-2 of its scale. The ramp's slope itself
   // is checked to 1e-6 in tests/ocp/test_spring_contact.cpp, the costs on it in test_costs.cpp.
   double tolerance = 1e-6;
+  bool known_torque = false;  // a known joint torque d̂ of up to 5 N m on every joint
 };
 std::ostream& operator<<(std::ostream& os, const ActionCase& c) { return os << c.name; }
 
@@ -60,11 +62,13 @@ TEST_P(ContactDynamicsActionTest, DynamicsDerivativesMatchNumDiff) {
   const auto model = lwr();
   const int n = model->nv();
   auto contacts = std::make_shared<ContactSet>(model->nq());
-  auto action = std::make_shared<ContactDynamicsAction>(model, contacts, 0.025, NodeKind::Running, GetParam().integrator);
+  auto known = std::make_shared<KnownJointTorque>(model->nv());
+  auto action = std::make_shared<ContactDynamicsAction>(model, contacts, 0.025, NodeKind::Running, GetParam().integrator, known);
   NumDiffActionModel numdiff(action, NumDiffSettings{true, 1e-4, false, 0.0});
   auto data = action->createData();
   auto nd_data = numdiff.createData();
   test::RandomStates rnd(*model, 21);
+  if (GetParam().known_torque) ASSERT_TRUE(known->set(rnd.vector(5.0)));
   Data scratch(*model);
   for (int s = 0; s < 10; ++s) {
     const Eigen::VectorXd q = rnd.configuration();
@@ -89,10 +93,13 @@ TEST_P(ContactDynamicsActionTest, AccelerationUsesThePredictedContactForces) {
   const auto model = lwr();
   const int n = model->nv();
   auto contacts = std::make_shared<ContactSet>(model->nq());
-  ContactDynamicsAction action(model, contacts, 0.025, NodeKind::Running, EulerIntegrator::Explicit);
+  auto known = std::make_shared<KnownJointTorque>(model->nv());
+  ContactDynamicsAction action(model, contacts, 0.025, NodeKind::Running, EulerIntegrator::Explicit, known);
   auto data = action.createData();
   test::RandomStates rnd(*model, 5);
   const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector(), u = rnd.vector(10.0);
+  const Eigen::VectorXd d = GetParam().known_torque ? rnd.vector(5.0) : Eigen::VectorXd::Zero(n);
+  if (GetParam().known_torque) ASSERT_TRUE(known->set(d));
   placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force);
   Eigen::VectorXd x(2 * n);
   x << q, v;
@@ -105,7 +112,7 @@ TEST_P(ContactDynamicsActionTest, AccelerationUsesThePredictedContactForces) {
     forces.push_back(PointForce{c.link, c.point_in_link, c.force(r)});
   }
   Data reference(*model);
-  ASSERT_TRUE(forwardDynamics(*model, reference, q, v, u, forces));
+  ASSERT_TRUE(forwardDynamics(*model, reference, q, v, u + d, forces));
   EXPECT_TRUE(((data->xnext.tail(n) - v) / 0.025).isApprox(reference.ddq, 1e-12));
 }
 
@@ -118,7 +125,9 @@ INSTANTIATE_TEST_SUITE_P(Contacts, ContactDynamicsActionTest,
                                            ActionCase{"two_explicit", 2, EulerIntegrator::Explicit},
                                            ActionCase{"seven_explicit", 7, EulerIntegrator::Explicit},
                                            ActionCase{"two_one_sided_explicit", 2, EulerIntegrator::Explicit, 20.0, 1e-4},
-                                           ActionCase{"seven_one_sided_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4}),
+                                           ActionCase{"seven_one_sided_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4},
+                                           ActionCase{"none_known_torque_explicit", 0, EulerIntegrator::Explicit, 0.0, 1e-6, true},
+                                           ActionCase{"two_known_torque_semi_implicit", 2, EulerIntegrator::SemiImplicit, 0.0, 1e-6, true}),
                          [](const ::testing::TestParamInfo<ActionCase>& info) { return info.param.name; });
 
 // The whole node, dynamics and every cost of the paper, against its numdiff twin: Fx, Fu, Lx, Lu.
@@ -138,6 +147,7 @@ TEST_P(ContactDynamicsActionTest, NodeWithAllCostsMatchesNumDiff) {
   settings.barrier = ContactForceBarrierSettings{5.0, {1, 2, 3, 4, 5, 6}, 15.0, 0.5, ForceBarrierForm::ContinuouslyDifferentiable, true};
   settings.regulation = ContactForceRegulationSettings{2.0, {7}, Eigen::Vector3d(1, 0, 0).asDiagonal(), Eigen::Vector3d(20, 0, 0), true};
   ContactOcp ocp(model, settings);
+  if (GetParam().known_torque) ASSERT_TRUE(ocp.knownJointTorque().set(rnd.vector(5.0)));
   for (int t = 0; t <= ocp.horizon(); ++t) {
     ocp.setPositionReference(t, Eigen::Vector3d(0.4, 0.1, 0.6));
     ocp.setOrientationReference(t, Eigen::AngleAxisd(2.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix());
@@ -189,6 +199,40 @@ TEST(ContactDynamicsAction, NonFiniteStateGivesNaNCostNotGarbage) {
   EXPECT_TRUE(std::isnan(data->cost));
 }
 
+// The known joint torque acts as a torque the plant adds to the command: the node with d̂ and u predicts
+// what the node without it predicts with u + d̂, and its control cost's gravity reference is g(q) − d̂
+// (so that u = g(q) − d̂, the torque that holds the arm, costs nothing). Exact: the same arithmetic.
+TEST(ContactDynamicsAction, KnownJointTorqueIsATorqueAddedToTheCommand) {
+  const auto model = lwr();
+  const int n = model->nv();
+  ContactOcpSettings settings;
+  settings.control_weight = 5e-4;
+  ContactOcp with(model, settings), without(model, settings);
+  test::RandomStates rnd(*model, 8);
+  const Eigen::VectorXd d = rnd.vector(5.0);
+  ASSERT_TRUE(with.knownJointTorque().set(d));
+  EXPECT_TRUE(with.knownJointTorque().active());
+  Data scratch(*model);
+  const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector();
+  Eigen::VectorXd x(2 * n);
+  x << q, v;
+  const Eigen::VectorXd hold = gravityTorque(*model, scratch, q) - d;
+  auto dw = with.problem().runningModel(0).createData(), dwo = without.problem().runningModel(0).createData();
+  with.problem().runningModel(0).calc(*dw, x, hold);
+  without.problem().runningModel(0).calc(*dwo, x, Eigen::VectorXd(hold + d));
+  EXPECT_TRUE(dw->xnext.isApprox(dwo->xnext, 1e-14));
+  EXPECT_NEAR(dw->cost, 0.0, 1e-15);  // the control cost of u = g − d̂ is zero; no other cost here
+  // A torque of the wrong size or not finite is refused and changes nothing.
+  EXPECT_FALSE(with.knownJointTorque().set(Eigen::VectorXd::Zero(3)));
+  Eigen::VectorXd bad = d;
+  bad(2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(with.knownJointTorque().set(bad));
+  EXPECT_EQ(with.knownJointTorque().torque(), d);
+  with.knownJointTorque().clear();
+  EXPECT_FALSE(with.knownJointTorque().active());
+  EXPECT_EQ(with.knownJointTorque().ifActive(), nullptr);
+}
+
 TEST(ContactDynamicsAction, RejectsBadConfiguration) {
   const auto model = lwr();
   auto contacts = std::make_shared<ContactSet>(model->nq());
@@ -196,6 +240,9 @@ TEST(ContactDynamicsAction, RejectsBadConfiguration) {
   EXPECT_THROW(ContactDynamicsAction(model, contacts, -0.01), std::invalid_argument);
   EXPECT_THROW(ContactDynamicsAction(model, std::make_shared<ContactSet>(3), 0.025), std::invalid_argument);
   EXPECT_THROW(ContactDynamicsAction(nullptr, contacts, 0.025), std::invalid_argument);
+  EXPECT_THROW(ContactDynamicsAction(model, contacts, 0.025, NodeKind::Running, EulerIntegrator::Explicit,
+                                     std::make_shared<KnownJointTorque>(3)),
+               std::invalid_argument);
 }
 
 }  // namespace

@@ -207,7 +207,7 @@ class ManualNode {
     states_.push_back(state);
   }
   NodeState node() const {
-    return NodeState{model_, kinematics, q, v, &u, Span<ContactState>(states_), true, nullptr, nullptr};
+    return NodeState{model_, kinematics, q, v, &u, Span<ContactState>(states_), true, nullptr, nullptr, nullptr};
   }
 
  private:

@@ -49,6 +49,29 @@ TEST(MujocoScenarioFigures, ObstacleWithoutFeedbackPushesHard) {
   EXPECT_GE(s.max_contact_force_N, 40.0);  // paper: 65.87 N
 }
 
+// An unknown kilogram at the flange, its center 5 cm out: the controller's model is that much too
+// light. With the offset-free MPC the payload is identified from the joint torque sensors in the
+// first second and the obstacle stays below the barrier, every update Ok; without it the sagging arm
+// meets the box early and bounces on it far past 15 N.
+TEST(MujocoScenarioFigures, ObstacleWithAnUnknownKilogramAtTheFlange) {
+  auto overrides = onAFrictionalBox(onMujoco(test::shortObstacle()));
+  overrides.push_back("plant.payload={mass: 1.0, center: [0, 0, 0.05], frame: lwr_flange}");
+  auto with = overrides;
+  with.push_back("disturbance.enabled=true");
+  const ScenarioSummary s = runScenario(loadScenario(kObstacle, with));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  EXPECT_LE(s.onset.max_after_impact_N, 15.0);
+  EXPECT_LE(s.max_contact_force_N, 15.0);
+  ASSERT_EQ(s.status_counts.size(), 1u);
+  EXPECT_EQ(s.status_counts[0].first, "ok");
+  ASSERT_TRUE(s.disturbance.present);
+  ASSERT_EQ(s.disturbance.at_end.size(), 1u);
+  EXPECT_NEAR(s.disturbance.at_end[0].mass, 1.0, 0.05);
+  const ScenarioSummary without = runScenario(loadScenario(kObstacle, overrides));
+  EXPECT_GT(without.max_contact_force_N, 30.0);
+}
+
 TEST(MujocoScenarioFigures, FrictionlessHybridReachesThePaperFigures) {
   auto overrides = onMujoco(test::shortHybrid());
   overrides.push_back("world.obstacles.0.material.friction_coefficient=0");

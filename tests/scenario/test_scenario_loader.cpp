@@ -69,6 +69,31 @@ TEST(ScenarioLoader, ReadsAValidFile) {
   EXPECT_EQ(s.update_mode, UpdateMode::LockStep);
 }
 
+// disturbance: the offset-free MPC's estimate, on when the key is there (unless enabled: false); its
+// observer sampled at the control period; the proprioceptive channel's tare identifies the same
+// links; with proprioceptive feedback it learns in the tare alone unless the file says otherwise.
+TEST(ScenarioLoader, ReadsTheDisturbanceEstimate) {
+  const std::string path = writeFile("valid_disturbance", replaced(kValid, "metrics:", R"(disturbance:
+  gravity_links: [6, 7]
+  payload_link: 7
+  remainder_time_constant: 0.5
+  learn_in_contact: true
+metrics:)"));
+  const Scenario s = loadScenario(path);
+  EXPECT_TRUE(s.disturbance_estimation);
+  EXPECT_EQ(s.disturbance.gravity.links, (std::vector<int>{6, 7}));
+  EXPECT_EQ(s.disturbance.gravity.payload_link, 7);
+  EXPECT_DOUBLE_EQ(s.disturbance.remainder_time_constant, 0.5);
+  EXPECT_TRUE(s.disturbance.learn_in_contact);
+  EXPECT_TRUE(s.disturbance.learn_after_tare);
+  EXPECT_DOUBLE_EQ(s.disturbance.observer.sample_period, s.plant.control_period);
+  EXPECT_EQ(s.plant.feedback.proprioceptive.gravity.links, (std::vector<int>{6, 7}));
+  const Scenario proprioceptive = loadScenario(path, {"feedback={mode: proprioceptive}"});
+  EXPECT_FALSE(proprioceptive.disturbance.learn_after_tare);
+  EXPECT_FALSE(loadScenario(path, {"disturbance.enabled=false"}).disturbance_estimation);
+  EXPECT_FALSE(loadScenario(writeFile("no_disturbance", kValid)).disturbance_estimation);
+}
+
 // plant: a material without friction_coefficient is frictionless whatever the engine; the model
 // errors take one number for every joint or one per joint.
 TEST(ScenarioLoader, ReadsThePlantAndItsModelErrors) {
@@ -217,6 +242,17 @@ INSTANTIATE_TEST_SUITE_P(
                   "plant.joint_damping", "expected a list of 7 finite numbers N m s/rad"},
         ErrorCase{"mass_scale_out_of_range", "metrics:", "plant: {mass_scale: 20}\nmetrics:", "plant.mass_scale",
                   "expected a number in (0, 10]"},
+        ErrorCase{"link_mass_scale_out_of_range", "metrics:", "plant: {link_mass_scale: [1, 1, 1, 0, 1, 1, 1]}\nmetrics:",
+                  "plant.link_mass_scale", "expected numbers in (0, 10] (link 4's is 0)"},
+        ErrorCase{"disturbance_unknown_key", "metrics:", "disturbance: {gravity_link: [7]}\nmetrics:",
+                  "disturbance.gravity_link", "expected one of enabled, observer_gain, gravity_links"},
+        ErrorCase{"disturbance_unknown_link", "metrics:", "disturbance: {gravity_links: [7, 8]}\nmetrics:",
+                  "disturbance.gravity_links.1", "expected a link 1..7"},
+        ErrorCase{"disturbance_payload_link_not_identified", "metrics:",
+                  "disturbance: {gravity_links: [6], payload_link: 7}\nmetrics:", "disturbance.payload_link",
+                  "expected one of gravity_links"},
+        ErrorCase{"disturbance_negative_hold", "metrics:", "disturbance: {contact_hold: -1}\nmetrics:",
+                  "disturbance.contact_hold", "expected a finite number >= 0 s"},
         ErrorCase{"unknown_payload_frame", "metrics:", "plant: {payload: {mass: 1.0, frame: tool0}}\nmetrics:",
                   "plant.payload.frame", "expected a frame of the model"},
         ErrorCase{"impedance_out_of_range", "metrics:", "plant: {engine: mujoco, mujoco: {impedance: 1.5}}\nmetrics:",

@@ -10,7 +10,11 @@
 // e = Y(q) Δφ is linear in the parameters' errors Δφ, so the estimate is the least-squares one with a
 // Gaussian prior Δφ ~ N(0, Σ₀) (ridge): in the directions the samples do not excite (a first moment
 // along a joint's axis, say, which gravity never sees at those configurations) it stays at the prior's
-// zero, where it changes no torque the samples could check. Kept in information form, the memory of
+// zero, where it changes no torque the samples could check. The prior is the arm's tolerance: each
+// link's mass within a fraction of the datasheet's, and on the payload's link a payload of up to
+// a few kilograms anywhere near the flange. At one configuration the seven joint torques cannot tell
+// 4 n parameters apart; the prior decides how an error is shared between them, and the error is
+// explained only as far as errors that size can explain it. Kept in information form, the memory of
 // the online mode forgets toward the prior, never below it, so that the estimate cannot wind up in
 // a direction that motion stops exciting:
 //     Λ ← f Λ + (1 − f) Λ₀ + Yᵀ Y / σ²,   η ← f η + Yᵀ e / σ²,   Δφ = Λ⁻¹ η,   f = e^(−elapsed/memory).
@@ -29,8 +33,15 @@ struct GravityParameterSettings {
   // The links whose mass and first moment are identified (1..n, each once): {n} for a payload at the
   // flange, 1..n for every link's. Not empty.
   std::vector<int> links;
-  double mass_prior = 2.0;     // σ [kg] of each link's mass error before any sample: a payload's range
-  double moment_prior = 0.2;   // σ [kg m] of each first-moment error: 2 kg within 10 cm
+  // The prior, σ of each link's errors: a fraction of its mass, and that fraction of its first
+  // moment and of its mass times `center_tolerance` (the datasheet's center of mass is uncertain too).
+  double mass_tolerance = 0.1;       // [-]
+  double center_tolerance = 0.02;    // [m]
+  // On `payload_link` (0: none; it must be among `links`) a payload besides: σ of its mass and of
+  // its first moment, added in quadrature.
+  int payload_link = 0;
+  double payload_mass_prior = 2.0;    // [kg]
+  double payload_moment_prior = 0.2;  // [kg m]: 2 kg within 10 cm
   double torque_noise = 0.1;   // σ [N m] of a sample's error on each joint
   double memory = 0.0;         // [s] of the online estimate; 0: samples never forgotten (static)
 };
@@ -63,8 +74,13 @@ class GravityParameterEstimator {
   const Eigen::VectorXd& parameters() const { return parameters_; }
   // Σ = Λ⁻¹, the estimate's covariance (allocates: not for the real-time path).
   Eigen::MatrixXd covariance() const;
+  // √diag(Σ), each parameter's standard deviation, current after every add. No allocation.
+  const Eigen::VectorXd& standardDeviations() const { return sigma_; }
   // The gravity error the estimate predicts at q, Y(q) Δφ [N m] (nv). No allocation.
   const Eigen::VectorXd& gravityError(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  // The same for other parameters (p = 4 links): Y(q) φ. No allocation.
+  const Eigen::VectorXd& gravityErrorOf(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                        const Eigen::Ref<const Eigen::VectorXd>& parameters) noexcept;
   // The error of links()[i] as a point mass (allocates).
   PayloadEstimate payload(size_t i) const;
 
@@ -84,6 +100,8 @@ class GravityParameterEstimator {
   Eigen::VectorXd information_vector_;  // p, η
   Eigen::VectorXd parameters_;         // p, Δφ
   Eigen::VectorXd prediction_;         // nv, Y(q) Δφ
+  Eigen::VectorXd sigma_;              // p, √diag(Λ⁻¹)
+  Eigen::VectorXd unit_;               // p, scratch: a column of L⁻¹
   Eigen::LLT<Eigen::MatrixXd> factor_;  // of Λ
   int samples_ = 0;
 };

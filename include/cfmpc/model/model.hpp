@@ -82,6 +82,10 @@ class Model {
   // A copy in which moving link k (1..n) has `inertia` (its frame). Throws std::invalid_argument on
   // a link out of range or an inertia ModelBuilder::addLink would reject.
   Model withLinkInertia(int k, const Inertia& inertia) const;
+  // The one change a built model takes in place, for an identified payload or link mass: moving link
+  // k's inertia. Every algorithm reads it at each call, so the next one sees it; no allocation.
+  // Returns false, and changes nothing, where withLinkInertia would throw.
+  bool setLinkInertia(int k, const Inertia& inertia) noexcept;
 
  private:
   friend class ModelBuilder;

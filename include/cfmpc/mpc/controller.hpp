@@ -128,18 +128,31 @@ void computePolicyTorque(const Model& model, const Eigen::Ref<const Eigen::Vecto
 class Controller {
  public:
   // Throws std::invalid_argument on bad settings (see ContactOcp, BoxFddpSettings) or null pointers.
+  // The controller predicts with a copy of `model`.
   Controller(std::shared_ptr<const Model> model, const ControllerSettings& settings,
              std::shared_ptr<const ReferenceTrajectory> references);
 
   // One MPC update at time t [s] from the measured state x̃ = (q, v) and the feedback available now
   // (at most one per link: a second one for the same link is rejected as a duplicate).
   const Command& update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state, Span<ContactFeedback> feedback) noexcept;
+  // The same, offset-free: the OCP predicts with the joint torque `known_torque` d̂ [N m] (nv) added
+  // to the command over the whole horizon (ocp/known_joint_torque.hpp), the torque its model does
+  // not explain (estimation/disturbance_estimator.hpp), and the safe command is g(q) − d̂, clamped.
+  // A d̂ of another size or not finite is a faulty measurement: NonFiniteState.
+  const Command& update(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state, Span<ContactFeedback> feedback,
+                        const Eigen::Ref<const Eigen::VectorXd>& known_torque) noexcept;
 
   // u = u₀ + K₀ (x − x₀) of `command`, clamped to the torque limits: the command between updates
   // (the free computePolicyTorque above). `torque` is resized to nv if it has another size. It uses
   // the controller's scratch: call it from the thread that calls update().
   void computePolicyTorque(const Command& command, const Eigen::Ref<const Eigen::VectorXd>& state,
                            Eigen::VectorXd& torque) const;
+
+  // An identified inertia for moving link k, a payload at the flange say (the controller's own copy
+  // of the model; the caller's is untouched): the OCP, the control reference and the safe command
+  // predict with it from the next update on. Returns false, and changes nothing, on a bad link or
+  // inertia (Model::setLinkInertia). No allocation.
+  bool setLinkInertia(int link, const Inertia& inertia) noexcept { return model_->setLinkInertia(link, inertia); }
 
   const Command& lastCommand() const { return command_; }
   const ContactOcp& ocp() const { return *ocp_; }
@@ -148,6 +161,8 @@ class Controller {
   const ControllerSettings& settings() const { return settings_; }
 
  private:
+  const Command& solve(double t, const Eigen::Ref<const Eigen::VectorXd>& measured_state, Span<ContactFeedback> feedback,
+                       const Eigen::Ref<const Eigen::VectorXd>* known_torque) noexcept;
   void safeCommand(ControllerStatus status);
   bool plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_state) const;
   bool setReferences(double t);
@@ -157,7 +172,7 @@ class Controller {
   double effectiveMass(int link, const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal);
   void prepareWarmStart(double t);
 
-  std::shared_ptr<const Model> model_;
+  std::shared_ptr<Model> model_;  // the controller's own copy: setLinkInertia changes it
   ControllerSettings settings_;
   std::shared_ptr<const ReferenceTrajectory> references_;
   std::unique_ptr<ContactOcp> ocp_;

@@ -2,7 +2,7 @@
 // One node of the OCP (paper eq. 10): the contact-involved robot dynamics, discretized by an Euler
 // step of Δt, and the sum of its costs.
 //   λ_i = K_i (r_env,i − r_c,i(q))                          (5)
-//   q̈ = FD(q, v, u + Σ J_i(q)ᵀ λ_i)                          (3)–(4)
+//   q̈ = FD(q, v, u + d̂ + Σ J_i(q)ᵀ λ_i)                     (3)–(4), d̂ the known joint torque if any
 //   semi-implicit Euler: v⁺ = v + Δt q̈, q⁺ = q + Δt v⁺      (Crocoddyl's "Euler")
 //   explicit Euler:      q⁺ = q + Δt v,  v⁺ = v + Δt q̈      (the paper's eq. 10b read literally)
 // Explicit Euler, eq. (10b) as the paper writes it, is the default. The benchmark OCP keeps
@@ -20,6 +20,7 @@
 #include "cfmpc/model/model.hpp"
 #include "cfmpc/ocp/contact_set.hpp"
 #include "cfmpc/ocp/cost.hpp"
+#include "cfmpc/ocp/known_joint_torque.hpp"
 #include "cfmpc/ocp/node_state.hpp"
 
 namespace cfmpc {
@@ -35,15 +36,18 @@ struct ContactDynamicsData : ActionData {
   std::vector<std::unique_ptr<CostData>> costs;
   Eigen::MatrixXd contact_torque_dq;      // n x n, Σ J_iᵀ ∂λ_i/∂q
   Eigen::VectorXd control;                // nu, u as the costs see it
+  Eigen::VectorXd torque;                 // nv, u + d̂ when a known joint torque is active
   bool dynamics_ok = false;               // forward dynamics succeeded in the last calc
 };
 
 class ContactDynamicsAction : public ActionModel {
  public:
-  // Throws std::invalid_argument if Δt is not positive and finite (running nodes) or a pointer is null.
+  // Throws std::invalid_argument if Δt is not positive and finite (running nodes) or the model or
+  // contact set is null. `known_torque` may be null: no known joint torque.
   ContactDynamicsAction(std::shared_ptr<const Model> model, std::shared_ptr<const ContactSet> contacts,
                         double time_step, NodeKind kind = NodeKind::Running,
-                        EulerIntegrator integrator = EulerIntegrator::Explicit);
+                        EulerIntegrator integrator = EulerIntegrator::Explicit,
+                        std::shared_ptr<const KnownJointTorque> known_torque = nullptr);
 
   // Configuration time: adds a cost term (a terminal node refuses costs on the control).
   void addCost(std::shared_ptr<Cost> cost);
@@ -65,11 +69,13 @@ class ContactDynamicsAction : public ActionModel {
 
  private:
   bool needsGravityTorque() const;
+  const Eigen::VectorXd* knownTorque() const { return known_torque_ ? known_torque_->ifActive() : nullptr; }
   double sumCosts(ContactDynamicsData& d, const NodeState& node) const;
   void clearCostDerivatives(ContactDynamicsData& d) const;
 
   std::shared_ptr<const Model> model_;
   std::shared_ptr<const ContactSet> contacts_;
+  std::shared_ptr<const KnownJointTorque> known_torque_;  // may be null
   double time_step_;
   NodeKind kind_;
   EulerIntegrator integrator_;

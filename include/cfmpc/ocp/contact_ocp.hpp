@@ -13,6 +13,7 @@
 #include "cfmpc/model/model.hpp"
 #include "cfmpc/ocp/contact_dynamics_action.hpp"
 #include "cfmpc/ocp/contact_set.hpp"
+#include "cfmpc/ocp/known_joint_torque.hpp"
 #include "cfmpc/ocp/costs/contact_force_barrier_cost.hpp"
 #include "cfmpc/ocp/costs/contact_force_regulation_cost.hpp"
 #include "cfmpc/ocp/costs/control_cost.hpp"
@@ -89,6 +90,9 @@ class ContactOcp {
   ShootingProblem& problem() { return *problem_; }
   ContactSet& contacts() { return *contacts_; }
   const ContactSet& contacts() const { return *contacts_; }
+  // The joint torque the model does not explain, d̂ (offset-free MPC), shared by every node.
+  KnownJointTorque& knownJointTorque() { return *known_torque_; }
+  const KnownJointTorque& knownJointTorque() const { return *known_torque_; }
   int horizon() const { return settings_.horizon; }
 
   // Node t = 0..T (T: terminal). Costs a node does not have are null.
@@ -105,6 +109,7 @@ class ContactOcp {
   std::shared_ptr<const Model> model_;
   ContactOcpSettings settings_;
   std::shared_ptr<ContactSet> contacts_;
+  std::shared_ptr<KnownJointTorque> known_torque_;
   std::vector<NodeCosts> node_costs_;  // T + 1
   std::unique_ptr<ShootingProblem> problem_;
 };

@@ -36,6 +36,7 @@ struct NodeState {
   bool has_derivatives;                   // contact jacobian/force_dq (and ∂g/∂q if requested) are current
   const Eigen::VectorXd* gravity_torque;  // g(q) if requested, else null
   const Eigen::MatrixXd* gravity_torque_dq;  // ∂g/∂q if requested and differentiating, else null
+  const Eigen::VectorXd* known_torque = nullptr;  // d̂ of known_joint_torque.hpp if active, else null
 };
 
 class NodeStateEvaluator {
@@ -52,11 +53,12 @@ class NodeStateEvaluator {
   void differentiate(const Model& model);
 
   NodeState state(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
-                  const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd* u) const {
+                  const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::VectorXd* u,
+                  const Eigen::VectorXd* known_torque = nullptr) const {
     return NodeState{model, kinematics, q, v, u,
                      Span<ContactState>(contacts_.data(), static_cast<size_t>(num_contacts_)), derivatives_,
                      with_gravity_ ? &kinematics.gravity_torque : nullptr,
-                     gravity_dq_valid_ ? &kinematics.dtau_dq : nullptr};
+                     gravity_dq_valid_ ? &kinematics.dtau_dq : nullptr, known_torque};
   }
 
   Span<ContactState> contacts() const { return Span<ContactState>(contacts_.data(), static_cast<size_t>(num_contacts_)); }

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
 #include "cfmpc/mujoco/mujoco_plant_settings.hpp"
@@ -92,6 +93,10 @@ struct Scenario {
   // (feedback.*). A material whose file gives no friction_coefficient is frictionless on both.
   PlantEngine plant_engine = PlantEngine::Builtin;
   PlantSettings plant;
+  // The offset-free MPC (`disturbance`): the robot's loop estimates the torque the controller's model
+  // does not explain from the state and the applied torque, and the controller predicts with it.
+  bool disturbance_estimation = false;
+  DisturbanceEstimatorSettings disturbance;
   double mujoco_impedance = MujocoPlantSettings{}.impedance;  // plant.mujoco.impedance
   std::vector<int> body_links;   // the links whose true contact force max_contact_force_N takes
   std::vector<ScenarioPhase> phases;

@@ -4,10 +4,13 @@
 // and the largest force of the human, and the controller's update statistics. ScenarioMetrics
 // (scenario_metrics.hpp) accumulates them; toJson is summary.json, toText the runner's printout.
 
+#include <Eigen/Core>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "cfmpc/estimation/gravity_parameter_estimator.hpp"
 
 namespace cfmpc {
 
@@ -59,6 +62,18 @@ struct FeedbackAccuracySummary {
   double false_contact_time_s = 0.0;
 };
 
+// What the offset-free MPC's estimate (estimation/disturbance_estimator.hpp) learned, where the
+// scenario runs it: each identified link's mass and first-moment error as a point mass (link frame),
+// at the end of the tare and of the run, beside what the plant really added to that link (its
+// payload and mass scale, from the scenario's model errors), and the d̂ handed on at the end.
+struct DisturbanceSummary {
+  bool present = false;
+  std::vector<PayloadEstimate> after_tare, at_end;
+  std::vector<PayloadEstimate> truth;  // mass and center the plant's errors add to each link
+  Eigen::VectorXd final_disturbance;   // nv [N m]
+  double learning_fraction = 0.0;      // of the control periods after the tare, those that learned
+};
+
 struct ScenarioSummary {
   std::string name;
   bool contact_feedback = true;
@@ -80,6 +95,7 @@ struct ScenarioSummary {
   bool plant_failed = false;       // the plant rejected a command or its dynamics failed: the run stopped
   std::string feedback_mode;       // ground_truth, estimator or proprioceptive
   FeedbackAccuracySummary feedback_accuracy;
+  DisturbanceSummary disturbance;  // in summary.json only where present
 
   // The phase of that name, or nullptr.
   const PhaseSummary* phase(const std::string& name) const;

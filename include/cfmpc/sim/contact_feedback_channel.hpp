@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "cfmpc/estimation/contact_particle_filter.hpp"
+#include "cfmpc/estimation/gravity_parameter_estimator.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/messages/contact_feedback.hpp"
 #include "cfmpc/messages/true_contact.hpp"
@@ -81,6 +82,12 @@ struct ProprioceptiveFeedbackSettings {
   // as 1/√tare_time and stays in τ̂_ext as a bias, so the tare must be long enough for that bias to
   // stay below what moves a tool's point (docs/notes/proprioceptive-feedback.md).
   double tare_time = 1.0;
+  // The links whose mass and first moment the tare identifies besides (gravity_parameter_estimator.hpp;
+  // links empty: none). The tare's mean holds what the model gets wrong at the tare's configuration
+  // only; as the arm moves, an unknown payload's weight would be taken for a contact. Identified, the
+  // change of the model's gravity error since the tare, ê(q) − ê(q_tare), is taken out of τ̂_ext too,
+  // where the tare found an error beyond 3 standard deviations.
+  GravityParameterSettings gravity;
 
   // [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages the
   // readings after it, so a tare_time other than 0 must exceed it by one update period.
@@ -136,6 +143,8 @@ class ContactFeedbackChannel {
   // so far).
   const Eigen::VectorXd& tare() const { return tare_; }
   const ContactParticleFilter* localizer() const { return localizer_.get(); }
+  // Proprioceptive mode with gravity links: the tare's identification (else nullptr).
+  const GravityParameterEstimator* gravity() const { return gravity_.get(); }
 
  private:
   struct Sample {
@@ -173,6 +182,11 @@ class ContactFeedbackChannel {
   bool sensing_ = false;                                 // the observer has started
   double sensing_since_ = 0.0;                           // [s], its first reading
   Eigen::VectorXd tare_, corrected_;                     // nv [N m]: the tare, τ̂_ext less the tare
+  std::unique_ptr<GravityParameterEstimator> gravity_;   // the tare's identification, or null
+  Eigen::VectorXd tare_q_;                               // nq [rad], the mean sensed q over the tare
+  Eigen::VectorXd gravity_at_tare_;                      // nv [N m], ê(q_tare)
+  Eigen::VectorXd gravity_error_;                        // nv [N m], scratch: a sample's −r
+  bool gravity_significant_ = false;                     // the tare found a gravity error
   int tare_samples_ = 0;                                 // readings in the tare so far
   bool tared_ = false;                                   // the tare is taken: the localizer runs
   double last_estimate_ = 0.0;                           // [s], the localizer's previous run

@@ -19,22 +19,28 @@ struct ModelErrors {
   Eigen::VectorXd armature;       // [kg m²], added to M's diagonal
   Eigen::VectorXd friction_loss;  // [N m], Coulomb friction: |τ_f| ≤ F, opposing q̇
   double mass_scale = 1.0;        // [-], every moving link's mass and rotational inertia times this
+  Eigen::VectorXd link_mass_scale;  // n [-], or empty: link k's own factor besides mass_scale
   double payload_mass = 0.0;      // [kg], a point mass rigidly fixed to payload_frame
   std::string payload_frame;      // a frame of the model (empty: the last link's own frame)
   Eigen::Vector3d payload_center = Eigen::Vector3d::Zero();  // [m], in payload_frame
 
   static constexpr double kMaximumMassScale = 10.0;
 
-  bool hasMassErrors() const { return mass_scale != 1.0 || payload_mass != 0.0; }
+  bool hasMassErrors() const {
+    return mass_scale != 1.0 || payload_mass != 0.0 || (link_mass_scale.array() != 1.0).any();
+  }
 
-  // A body's inertia with mass_scale applied (its centre of mass stays).
-  Inertia scaled(Inertia inertia) const;
+  // The factor on link k's mass and rotational inertia (k = 1..n): mass_scale times link k's own.
+  double massScaleOf(int link) const;
+  // Link k's inertia with its factor applied (its centre of mass stays).
+  Inertia scaled(Inertia inertia, int link) const;
   // The payload as a point mass in the frame of the link that carries payload_frame; `link` is set to
   // that link (1..n). After validate().
   Inertia payload(const Model& model, int& link) const;
 
   // Throws std::invalid_argument naming `where`, the field and the bad value: vectors of a size other
-  // than 0 or nv or with negative or non-finite entries, mass_scale not in (0, kMaximumMassScale], a
+  // than 0 or nv or with negative or non-finite entries, mass_scale or a link_mass_scale entry not in
+  // (0, kMaximumMassScale], a
   // negative payload mass, an unknown payload frame or one on the fixed base.
   void validate(const Model& model, const std::string& where) const;
 };

@@ -38,6 +38,7 @@ double ControlCost::calc(CostData& data, const NodeState& node) const {
     data.residual.setConstant(std::numeric_limits<double>::quiet_NaN());
   } else if (gravity_reference_) {
     data.residual = *node.u - *node.gravity_torque;
+    if (node.known_torque != nullptr) data.residual += *node.known_torque;  // u₀ = g(q) − d̂
   } else {
     data.residual = *node.u - reference_;
   }

@@ -1,6 +1,8 @@
 #pragma once
 // Control penalty of the running cost, paper eq. (12): l = c_u ‖u − u₀‖², r = u − u₀, with u₀ either
-// a constant vector or the gravity torque g(q) at the node (holding the arm costs nothing).
+// a constant vector or the gravity torque g(q) at the node (holding the arm costs nothing), less the
+// known joint torque d̂ where the OCP has one (known_joint_torque.hpp): the torque that holds the arm
+// whose model misses d̂.
 // Weight convention c‖r‖² (see joint_velocity_cost.hpp). ∂r/∂u = I, and with u₀ = g(q)
 // ∂r/∂q = −∂g/∂q; the Hessian is exact in u (2c I, and Lqu = −2c ∂g/∂qᵀ) and Gauss–Newton in q
 // (2c ∂g/∂qᵀ ∂g/∂q, dropping g's curvature).
