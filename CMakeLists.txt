@@ -84,6 +84,7 @@ add_library(cfmpc
   src/estimation/contact_particle_filter.cpp
   src/estimation/disturbance_estimator.cpp
   src/estimation/gravity_parameter_estimator.cpp
+  src/estimation/joint_torque_feedback.cpp
   src/estimation/link_surface.cpp
   src/estimation/momentum_observer.cpp
   src/estimation/nonnegative_least_squares.cpp
@@ -135,6 +136,7 @@ endif()
 # over a sim::Plant, its log, metrics, summary and gnuplot plots. Above both sim/ and mpc/.
 find_package(yaml-cpp REQUIRED)
 add_library(cfmpc_scenario_library
+  src/scenario/gravity_calibration.cpp
   src/scenario/scenario.cpp
   src/scenario/scenario_log.cpp
   src/scenario/scenario_metrics.cpp

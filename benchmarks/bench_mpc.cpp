@@ -3,6 +3,11 @@
 //   BM_MpcUpdate/contacts:0..2           the benchmark OCP's protocol (docs/benchmark-ocp.md), one Box-FDDP
 //                                        iteration per update;
 //   BM_MpcUpdateConverged/contacts:0..2  the same, solved to the stopping tolerance 5e-5 (≤ 10 iterations);
+//   BM_MpcUpdateOffsetFree/contacts:0..2 BM_MpcUpdate as the offset-free MPC runs it (the shipped
+//                                        scenarios' setting): a 1 kg payload in the controller's model
+//                                        and a known joint torque d̂ in every node (the recorded inputs
+//                                        are the nominal loop's, so its commands are not checked
+//                                        against them, only their status);
 //   BM_MpcUpdateScenario/obstacle|hybrid every update of the scenario's closed loop, its own settings.
 // Counters: per-call median and worst wall time [µs], the rate 1e3 / median [kHz], mean solver
 // iterations and active contacts per update, the fraction of updates that converged.
@@ -73,13 +78,24 @@ double median(std::vector<double>& v) {
 // start, primes a fresh controller untimed; after the last update a fresh controller starts over.
 // In a scenario the controller may reject some noisy feedback and still solve (FeedbackRejected),
 // and its contact count varies, so the median per count is reported too.
-void replay(benchmark::State& state, const Recording& recording, bool scenario) {
+void replay(benchmark::State& state, const Recording& recording, bool scenario, bool offset_free = false) {
   const auto& updates = recording.updates;
   if (updates.size() < 2) die("a recording needs at least two updates");
+  // The offset-free MPC's inputs: what 10 % heavier links miss at a pose of the protocol, as a known
+  // torque, and a kilogram 5 cm out of the flange in the model.
+  const Eigen::VectorXd disturbance = (Eigen::VectorXd(7) << 0.0, -2.4, 0.4, 2.1, -0.05, 0.57, -0.03).finished();
+  const auto update = [&](cfmpc::Controller& controller, const RecordedUpdate& in) -> const cfmpc::Command& {
+    return offset_free ? controller.update(in.time, in.state, in.feedback, disturbance)
+                       : controller.update(in.time, in.state, in.feedback);
+  };
   const auto fresh = [&] {
     auto controller = std::make_unique<cfmpc::Controller>(recording.model, recording.settings, recording.references);
-    checkReplay(controller->update(updates[0].time, updates[0].state, updates[0].feedback), updates[0], 0,
-                scenario);
+    if (offset_free) {
+      const cfmpc::Inertia& nominal = recording.model->link(7).inertia;
+      controller->setLinkInertia(7, nominal + cfmpc::Inertia{1.0, Eigen::Vector3d(0.0, 0.0, 0.128), Eigen::Matrix3d::Zero()});
+    }
+    const cfmpc::Command& first = update(*controller, updates[0]);
+    if (!offset_free) checkReplay(first, updates[0], 0, scenario);
     return controller;
   };
   auto controller = fresh();
@@ -99,10 +115,11 @@ void replay(benchmark::State& state, const Recording& recording, bool scenario) 
     }
     const RecordedUpdate& in = updates[k];
     const auto start = std::chrono::steady_clock::now();
-    const cfmpc::Command& command = controller->update(in.time, in.state, in.feedback);
+    const cfmpc::Command& command = update(*controller, in);
     const auto stop = std::chrono::steady_clock::now();
     call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
-    checkReplay(command, in, k, scenario);
+    if (!offset_free) checkReplay(command, in, k, scenario);
+    else if (command.status != cfmpc::ControllerStatus::Ok) die("update " + std::to_string(k) + ": not Ok with d-hat");
     call_contacts.push_back(command.active_contacts);
     iterations += command.iterations;
     converged += command.solver_status == cfmpc::SolverStatus::Converged ? 1.0 : 0.0;
@@ -141,8 +158,13 @@ void BM_MpcUpdateConverged(benchmark::State& state) {
 using cfmpc::bench::contactCounts;
 using cfmpc::bench::statistics;
 
+void BM_MpcUpdateOffsetFree(benchmark::State& state) {
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false, true);
+}
+
 BENCHMARK(BM_MpcUpdate)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateConverged)->Apply(contactCounts);
+BENCHMARK(BM_MpcUpdateOffsetFree)->Apply(contactCounts);
 
 // The scenario's closed loop (cfmpc_scenario's, on the scenario's plant), recorded once: every
 // update's time, measured state and feedback, and its command.

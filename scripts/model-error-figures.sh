@@ -8,6 +8,7 @@
 #
 #   scripts/model-error-figures.sh [BUILD_DIR] [OUT_DIR]    # defaults: build, out/model-error-figures
 #   VARIANTS="nominal p1" MODES=estimator PLANTS=mujoco scripts/model-error-figures.sh   # a subset
+#   FEATURES=on EXTRA="--set disturbance.memory=60" scripts/model-error-figures.sh   # only "on", more flags
 #
 # On MuJoCo the obstacle's box has friction μ = 1, as the runs that found the failures had; the hybrid
 # runs frictionless there, as on the built-in plant (friction at the contact is another matter). The
@@ -21,6 +22,8 @@ mkdir -p "$out"
 variants=${VARIANTS:-"nominal lwr p03 p1 tp1 tp2 tp3 tp4 tp5"}
 modes=${MODES:-"estimator proprioceptive"}
 plants=${PLANTS:-"builtin mujoco"}
+features=${FEATURES:-"on off"}
+read -r -a extra <<< "${EXTRA:-}"
 
 payload() {  # mass center...: a payload at the flange, its center in the flange's frame
   echo "--set" "plant.payload={mass: $1, center: [$2, $3, $4], frame: lwr_flange}"
@@ -69,7 +72,7 @@ run() {  # plant mode variant scenario on|off
   [ "$plant" = mujoco ] && args+=(--plant mujoco)
   [ "$plant" = mujoco ] && [ "$scenario" = obstacle ] && args+=(--set world.obstacles.0.material.friction_coefficient=1)
   [ "$mode" = proprioceptive ] && args+=(--set feedback.mode=proprioceptive)
-  args+=(--set "disturbance.enabled=$([ "$feature" = on ] && echo true || echo false)")
+  args+=(--set "disturbance.enabled=$([ "$feature" = on ] && echo true || echo false)" "${extra[@]}")
   "$build/cfmpc_scenario" "examples/scenarios/$scenario.yaml" --out "$dir" --no-plots "${args[@]}" > "$dir.txt" 2>&1 ||
     { echo "failed: $dir (see $dir.txt)"; cat "$dir.txt"; exit 1; }
 }
@@ -81,10 +84,10 @@ for plant in $plants; do
   for mode in $modes; do
     for variant in $variants; do
       for scenario in obstacle hybrid; do
-        run "$plant" "$mode" "$variant" "$scenario" on &
-        run "$plant" "$mode" "$variant" "$scenario" off
-        wait
+        for feature in $features; do run "$plant" "$mode" "$variant" "$scenario" "$feature" & done
+        [ "$features" = on ] || wait
       done
+      wait
       echo "done: $plant $mode $variant"
     done
   done

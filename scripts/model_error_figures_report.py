@@ -48,7 +48,7 @@ def identified(s):
     d = s.get("disturbance") if s else None
     if not d or not d["at_end"]:
         return "–"
-    e, t = d["at_end"][0], d["truth"][0]
+    e, t = d["at_end"][-1], d["truth"][-1]  # the payload's link, the last identified
     error = math.dist(e["center_m"], t["center_m"]) * 100 if t["mass_kg"] > 0 else float("nan")
     mass = f"{e['mass_kg']:.3f} kg (truth {t['mass_kg']:.3f})"
     return mass + ("" if math.isnan(error) else f", center {error:.2f} cm off")

@@ -23,7 +23,9 @@ fi
 # binary on good and bad files), the dynamics' argument-size checks (their death tests need a build
 # without NDEBUG) and the real-time path (solver, box-QP, node model with contacts,
 # controller faults and its Eigen no-malloc run, simulator, the multi-threaded runner, the contact
-# estimator: momentum observer, least squares, particle filter, the proprioceptive channel). Not here:
+# estimator: momentum observer, least squares, particle filter, the proprioceptive channel; the
+# offset-free MPC: the gravity identification, the disturbance estimate, the joint torque feedback,
+# the load-data determination). Not here:
 # the dynamics-vs-KDL/MuJoCo comparisons, the cost and scenario-figure tests and the examples, whose
 # code these already run, so that CI stays within its time (docs/notes/sanitizers.md).
 test_binaries=(
@@ -31,8 +33,8 @@ test_binaries=(
   test_solver_box_qp test_solver_box_fddp test_ocp_contact_dynamics_action
   test_mpc_controller_faults test_mpc_controller_eigen_no_malloc test_mpc_real_time_runner test_sim_simulator
   test_estimation_momentum_observer test_estimation_nonnegative_least_squares test_estimation_contact_particle_filter
-  test_estimation_gravity_parameter_estimator test_estimation_disturbance_estimator
-  test_sim_proprioceptive_feedback
+  test_estimation_gravity_parameter_estimator test_estimation_disturbance_estimator test_estimation_joint_torque_feedback
+  test_sim_proprioceptive_feedback test_scenario_gravity_calibration
 )
 other_targets=(fuzz_replay_urdf fuzz_replay_scenario fuzz_replay_contact_feedback cfmpc_scenario cfmpc_fuzzers)
 all_targets="$(IFS=';'; echo "${test_binaries[*]};${other_targets[*]}")"

@@ -106,15 +106,29 @@ world:
         - {time: 28.0, position: [0.089, 0.085, 0.597]}
         - {time: 30.5, position: [0.089, 0.40, 0.597]}
 
-# The offset-free MPC (docs/notes/model-errors.md), off: the robot's loop would estimate from the
-# joint torque sensors what the controller's model of the links gets wrong (an unknown tool or
-# payload on the flange's link) and the controller predict with it. It holds the paper's figures
-# with 1 kg at the flange, but makes other arms worse than none (README.md, "Model errors").
+# The offset-free MPC (docs/notes/model-errors.md): the robot's loop estimates from the joint torque
+# sensors what the controller's model of the links gets wrong (an unknown tool or payload, links
+# heavier than the datasheet) and the controller predicts with it. Before the task the arm runs a
+# load-data determination: turned 0.9 rad about joint 1, clear of the wall, it holds six poses that
+# turn the wrist about its three axes and the shoulder and elbow to three heights (a 2 s move and a
+# 2.5 s hold each, 27 s before t = 0). The samples identify every link's mass and first moment
+# (links 2-7; link 1 turns about the vertical and has no gravity torque) with the arm's tolerance as
+# prior; the estimate is handed on from t = 0, where the torque it predicts is beyond 3 σ (an arm as
+# modelled hands on nothing).
 disturbance:
-  enabled: false
-  gravity_links: [7]
+  enabled: true
+  gravity_links: [2, 3, 4, 5, 6, 7]
   payload_link: 7
   learn_in_contact: true  # the MCP-EP-like channel's force is the truth with 0.01 N of noise
+  joint_torque_feedback: {time_constant: 0.002, limit: 2.0}
+  calibration:
+    poses:
+      - [0.9, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]
+      - [0.9, -0.4, 0.0, 1.4, 0.0, 0.6, 0.0]
+      - [0.9, -0.4, 0.0, 1.4, 1.2, -0.6, 0.0]
+      - [0.9, -0.4, 0.0, 1.4, -1.2, 0.6, 1.5]
+      - [0.9, -0.8, 0.5, 1.0, 0.0, -0.6, -1.5]
+      - [0.9, 0.0, -0.5, 1.8, 0.8, 0.0, 0.7]
 
 feedback:
   mode: estimator               # MCP-EP: 2.2 kHz, 0.16 cm / 0.01 N with one contact; 0.6 kHz, 1.08 cm / 2 N with two

@@ -82,6 +82,7 @@ void DisturbanceEstimator::reset(const Eigen::Ref<const Eigen::VectorXd>& q, con
   contact_links_ = 0;
   samples_since_gravity_ = 0;
   learning_ = false;
+  handed_on_ = false;
   ok_ = true;
 }
 
@@ -138,33 +139,46 @@ const Eigen::VectorXd& DisturbanceEstimator::update(double time, const Eigen::Re
     }
     evaluate();
   }
-  if (since_start < settings_.tare_time) {
-    // Nothing is handed on before the tare has seen the arm at rest long enough.
+  // Nothing is handed on before the tare has seen the arm at rest long enough, unless a load-data
+  // determination has: its estimate is handed on at once, in full.
+  const bool calibrated = gravity_ && !settings_.gravity.calibration.empty();
+  if (since_start < settings_.tare_time && !calibrated) {
     last_time_ = time;
     return output_;
   }
-  const double alpha =
-      settings_.output_time_constant > 0.0 ? 1.0 - std::exp(-elapsed / settings_.output_time_constant) : 1.0;
+  const double alpha = settings_.output_time_constant > 0.0 && (handed_on_ || !calibrated)
+                           ? 1.0 - std::exp(-elapsed / settings_.output_time_constant)
+                           : 1.0;
+  handed_on_ = true;
   if (gravity_) {
     const Eigen::VectorXd& phi = gravity_->parameters();
-    const Eigen::VectorXd& sigma = gravity_->standardDeviations();
-    // A link's four parameters together: handed on if any of them is significant, since at few
-    // configurations a mass and its first moment are known only together.
-    for (Eigen::Index at = 0; at < phi.size(); at += 4) {
-      bool significant = false;
-      for (Eigen::Index i = at; i < at + 4; ++i) significant |= std::abs(phi(i)) > settings_.significance * sigma(i);
-      for (Eigen::Index i = at; i < at + 4; ++i) handed_(i) += alpha * ((significant ? phi(i) : 0.0) - handed_(i));
-    }
+    // All the parameters together, where the torque they predict at q is significant on any joint:
+    // the torque is what the samples know (a mass and its first moment, a link's mass and its
+    // neighbour's at the same point, are known only together), and a model without error then
+    // hands on nothing.
+    const Eigen::VectorXd& sigma = gravity_->gravityErrorDeviation(q);
+    bool significant = false;
+    for (Eigen::Index i = 0; i < sigma.size(); ++i)
+      significant |= std::abs(disturbance_(i) - remainder_(i)) > settings_.significance * sigma(i);
+    for (Eigen::Index i = 0; i < phi.size(); ++i) handed_(i) += alpha * ((significant ? phi(i) : 0.0) - handed_(i));
     rest_ = handed_;
     payload_.mass = 0.0;
     payload_.center.setZero();
     if (payload_at_ >= 0) {
-      // A payload has a positive mass: one that is not is no payload, and hands on nothing.
-      if (handed_(payload_at_) > 0.0) {
-        payload_.mass = handed_(payload_at_);
-        payload_.center = handed_.segment<3>(payload_at_ + 1) / payload_.mass;
+      // A payload is a positive mass with its center where the prior puts payloads: within twice the
+      // prior's reach, payload_moment_prior / payload_mass_prior, of the link's origin. Anything else
+      // on that link (a mass near zero, whose first moment over it would put a point mass metres away,
+      // and its inertia with it) is an error like other links': d̂. Not a test of the mass against
+      // its σ: at the wrist the link's mass and its neighbours' are known only together, and the σ of
+      // each stays large where their sum, the weight gravity sees, is known well.
+      const double mass = handed_(payload_at_);
+      const GravityParameterSettings& g = settings_.gravity;
+      if (mass > 0.0 &&
+          handed_.segment<3>(payload_at_ + 1).norm() <= 2.0 * mass * g.payload_moment_prior / g.payload_mass_prior) {
+        payload_.mass = mass;
+        payload_.center = handed_.segment<3>(payload_at_ + 1) / mass;
+        rest_.segment<4>(payload_at_).setZero();
       }
-      rest_.segment<4>(payload_at_).setZero();
     }
   }
   const Eigen::VectorXd* rest_error = gravity_ ? &gravity_->gravityErrorOf(q, rest_) : nullptr;

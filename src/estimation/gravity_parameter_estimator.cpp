@@ -70,20 +70,34 @@ GravityParameterEstimator::GravityParameterEstimator(const Model& model, const G
     prior_information_(at, at) = 1.0 / (mass * mass);
     for (int k = 1; k < 4; ++k) prior_information_(at + k, at + k) = 1.0 / (moment * moment);
   }
-  information_ = prior_information_;
+  prior_information_vector_ = Eigen::VectorXd::Zero(p);
   information_vector_ = Eigen::VectorXd::Zero(p);
   parameters_ = Eigen::VectorXd::Zero(p);
   prediction_ = Eigen::VectorXd::Zero(model_.nv());
   sigma_ = Eigen::VectorXd::Zero(p);
   unit_ = Eigen::VectorXd::Zero(p);
+  deviation_ = Eigen::VectorXd::Zero(model_.nv());
   factor_ = Eigen::LLT<Eigen::MatrixXd>(p);
+  const double weight = 1.0 / (settings_.torque_noise * settings_.torque_noise);
+  for (size_t i = 0; i < settings_.calibration.size(); ++i) {
+    const GravitySample& sample = settings_.calibration[i];
+    if (sample.q.size() != model_.nq() || sample.gravity_error.size() != model_.nv() || !sample.q.allFinite() ||
+        !sample.gravity_error.allFinite())
+      throw std::invalid_argument("GravityParameterSettings: calibration[" + std::to_string(i) + "] has q of size " +
+                                  std::to_string(sample.q.size()) + " and an error of size " +
+                                  std::to_string(sample.gravity_error.size()) + ", expected " +
+                                  std::to_string(model_.nq()) + " and " + std::to_string(model_.nv()) + ", all finite");
+    forwardKinematics(model_, data_, sample.q);
+    gravityRegressor(model_, data_, settings_.links, regressor_);
+    prior_information_.noalias() += weight * regressor_.transpose() * regressor_;
+    prior_information_vector_.noalias() += weight * regressor_.transpose() * sample.gravity_error;
+  }
   reset();
 }
 
 void GravityParameterEstimator::reset() {
   information_ = prior_information_;
-  information_vector_.setZero();
-  parameters_.setZero();
+  information_vector_ = prior_information_vector_;
   solve();
   samples_ = 0;
 }
@@ -109,7 +123,7 @@ bool GravityParameterEstimator::add(const Eigen::Ref<const Eigen::VectorXd>& q,
   if (settings_.memory > 0.0) {
     const double f = std::exp(-elapsed / settings_.memory);
     information_ = f * information_ + (1.0 - f) * prior_information_;
-    information_vector_ *= f;
+    information_vector_ = f * information_vector_ + (1.0 - f) * prior_information_vector_;
   }
   forwardKinematics(model_, data_, q);
   gravityRegressor(model_, data_, settings_.links, regressor_);
@@ -127,6 +141,18 @@ Eigen::MatrixXd GravityParameterEstimator::covariance() const {
 
 const Eigen::VectorXd& GravityParameterEstimator::gravityError(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   return gravityErrorOf(q, parameters_);
+}
+
+const Eigen::VectorXd& GravityParameterEstimator::gravityErrorDeviation(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  forwardKinematics(model_, data_, q);
+  gravityRegressor(model_, data_, settings_.links, regressor_);
+  // (Y Σ Yᵀ)_jj = ‖L⁻¹ Y_jᵀ‖² for Λ = L Lᵀ, a row at a time (a vector solve allocates nothing).
+  for (Eigen::Index j = 0; j < deviation_.size(); ++j) {
+    unit_ = regressor_.row(j).transpose();
+    factor_.matrixL().solveInPlace(unit_);
+    deviation_(j) = unit_.norm();
+  }
+  return deviation_;
 }
 
 const Eigen::VectorXd& GravityParameterEstimator::gravityErrorOf(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -148,6 +174,28 @@ PayloadEstimate GravityParameterEstimator::payload(size_t i) const {
   out.mass_sigma = std::sqrt(sigma(at, at));
   for (int k = 0; k < 3; ++k) out.moment_sigma(k) = std::sqrt(sigma(at + 1 + k, at + 1 + k));
   return out;
+}
+
+Inertia identifiedInertia(const Inertia& nominal, double mass_error, const Eigen::Vector3d& moment_error,
+                          const GravityParameterSettings& settings, bool payload_link) noexcept {
+  if (payload_link && mass_error > 0.0 &&
+      moment_error.norm() <= 2.0 * mass_error * settings.payload_moment_prior / settings.payload_mass_prior)
+    return nominal + Inertia{mass_error, moment_error / mass_error, Eigen::Matrix3d::Zero()};
+  if (!(nominal.mass > 0.0)) return nominal;
+  const double mass = std::max(0.5 * nominal.mass, nominal.mass + mass_error);
+  const Eigen::Vector3d center = (nominal.mass * nominal.com + moment_error) / mass;
+  return Inertia{mass, center, nominal.rotational_inertia * (mass / nominal.mass)};
+}
+
+void setIdentifiedInertias(const Model& nominal, const GravityParameterSettings& settings,
+                           const Eigen::Ref<const Eigen::VectorXd>& parameters, Model& model) noexcept {
+  for (size_t i = 0; i < settings.links.size(); ++i) {
+    const int link = settings.links[i];
+    const Eigen::Index at = 4 * static_cast<Eigen::Index>(i);
+    if (at + 4 > parameters.size()) return;
+    model.setLinkInertia(link, identifiedInertia(nominal.link(link).inertia, parameters(at), parameters.segment<3>(at + 1),
+                                                 settings, link == settings.payload_link));
+  }
 }
 
 GravityParameterEstimator identifyGravityParameters(const Model& model, GravityParameterSettings settings,

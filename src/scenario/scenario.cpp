@@ -621,7 +621,7 @@ void readDisturbance(const Field& f, const Model& model, Scenario& s) {
   f.expectMap({"enabled", "observer_gain", "gravity_links", "payload_link", "mass_tolerance", "center_tolerance",
                "payload_mass_prior", "payload_moment_prior", "torque_noise", "memory", "remainder_time_constant",
                "tare_time", "contact_hold", "surprise", "learning_speed", "output_time_constant", "significance",
-               "learn_in_contact", "learn_after_tare"});
+               "learn_in_contact", "learn_after_tare", "calibration", "joint_torque_feedback"});
   DisturbanceEstimatorSettings& d = s.disturbance;
   s.disturbance_estimation = f.has("enabled") ? f["enabled"].boolean() : true;
   if (f.has("observer_gain")) {
@@ -657,6 +657,36 @@ void readDisturbance(const Field& f, const Model& model, Scenario& s) {
   if (f.has("output_time_constant")) d.output_time_constant = f["output_time_constant"].nonNegative(" s");
   if (f.has("significance")) d.significance = f["significance"].nonNegative(" standard deviations");
   d.observer.sample_period = s.plant.control_period;
+  if (f.has("calibration")) {
+    const Field c = f["calibration"];
+    c.expectMap({"poses", "move_time", "settle_time", "average_time", "rest_speed", "maximum_hold"});
+    if (d.gravity.links.empty()) c.fail("gravity_links to identify (disturbance.gravity_links is empty)");
+    GravityCalibrationSettings& g = s.gravity_calibration;
+    for (const Field& pose : c["poses"].items("a list of poses")) {
+      g.poses.push_back(pose.vector(model.nq(), " rad"));
+      for (int i = 0; i < model.nq(); ++i)
+        if (g.poses.back()(i) < model.positionLower()(i) || g.poses.back()(i) > model.positionUpper()(i))
+          pose.fail("joint positions within the limits of the model; joint " + std::to_string(i + 1) + " is outside [" +
+                    std::to_string(model.positionLower()(i)) + ", " + std::to_string(model.positionUpper()(i)) + "]");
+    }
+    if (g.poses.empty()) c["poses"].fail("at least one pose");
+    if (c.has("move_time")) g.move_time = c["move_time"].positive(" s");
+    if (c.has("settle_time")) g.settle_time = c["settle_time"].nonNegative(" s");
+    if (c.has("average_time")) g.average_time = c["average_time"].positive(" s");
+    if (c.has("rest_speed")) g.rest_speed = c["rest_speed"].positive(" rad/s");
+    if (c.has("maximum_hold")) g.maximum_hold = c["maximum_hold"].positive(" s");
+    if (g.maximum_hold < g.settle_time + g.average_time)
+      c.fail("maximum_hold >= settle_time + average_time (" + std::to_string(g.settle_time + g.average_time) + " s)");
+  }
+  if (f.has("joint_torque_feedback") && s.disturbance_estimation) {
+    const Field j = f["joint_torque_feedback"];
+    j.expectMap({"time_constant", "limit"});
+    JointTorqueFeedbackSettings t;
+    if (j.has("time_constant")) t.time_constant = j["time_constant"].nonNegative(" s");
+    if (j.has("limit")) t.limit = j["limit"].positive(" N m");
+    t.sample_period = s.plant.control_period;
+    s.joint_torque_feedback = t;
+  }
   // The proprioceptive channel's tare identifies the same links: one model of the arm for both.
   if (s.disturbance_estimation) s.plant.feedback.proprioceptive.gravity = d.gravity;
 }

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "cfmpc/scenario/gravity_calibration.hpp"
 #include "cfmpc/sim/environment.hpp"
 #include "cfmpc/sim/human_hand.hpp"
 #include "cfmpc/sim/simulator.hpp"
@@ -44,6 +45,25 @@ std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
   SimulatorSettings settings;
   settings.plant = scenario.plant;
   return std::make_unique<Simulator>(model, Environment(scenario.obstacles), std::move(hands), settings);
+}
+
+Scenario calibrateScenario(const Scenario& scenario, const Model& model) {
+  if (!scenario.disturbance_estimation || scenario.gravity_calibration.poses.empty()) return scenario;
+  Scenario out = scenario;
+  // The workspace's obstacles stay; the task's people do not: a hand that presses during the task
+  // (one anchored to a link follows it anywhere) is not there while the robot calibrates.
+  Scenario without_hands = scenario;
+  without_hands.hands.clear();
+  const std::unique_ptr<Plant> plant = makePlant(without_hands, model);
+  plant->reset(scenario.initial_q, scenario.initial_v);
+  try {
+    out.disturbance.gravity.calibration = measureGravityCalibration(*plant, scenario.gravity_calibration);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(scenario.file + ": disturbance.calibration: " + e.what());
+  }
+  if (!out.plant.feedback.proprioceptive.gravity.links.empty())
+    out.plant.feedback.proprioceptive.gravity.calibration = out.disturbance.gravity.calibration;
+  return out;
 }
 
 }  // namespace cfmpc

@@ -66,11 +66,21 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
   const double period = plant.controlPeriod();
   // The offset-free MPC's estimate, updated every period from what the robot measures and commands.
   std::optional<DisturbanceEstimator> disturbance;
+  if (scenario.disturbance_estimation && !scenario.gravity_calibration.poses.empty() &&
+      scenario.disturbance.gravity.calibration.empty())
+    throw std::invalid_argument(scenario.file + ": disturbance.calibration has poses but no samples: run it first "
+                                "(calibrateScenario, then makePlant of its result)");
   if (scenario.disturbance_estimation) {
     DisturbanceEstimatorSettings settings = scenario.disturbance;
     settings.observer.sample_period = period;
     disturbance.emplace(*model, settings);
     disturbance->reset(scenario.initial_q, scenario.initial_v, 0.0);
+  }
+  std::optional<JointTorqueFeedback> joint_torque_feedback;
+  if (scenario.joint_torque_feedback) {
+    JointTorqueFeedbackSettings settings = *scenario.joint_torque_feedback;
+    settings.sample_period = period;
+    joint_torque_feedback.emplace(nv, settings);
   }
   std::vector<PayloadEstimate> after_tare;
   std::pair<long, long> learning_ticks{0, 0};  // after the tare: learning, all
@@ -141,6 +151,7 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
     const Command& latest = scenario.update_mode == UpdateMode::LockStep ? active : pending;
     if (scenario.feedback_policy) controller.computePolicyTorque(active, x, torque);
     else torque = active.torque;
+    if (joint_torque_feedback) torque += joint_torque_feedback->compensation();
 
     forwardKinematics(*model, data, step->q);
     const Eigen::Vector3d ee = framePlacement(*model, data, ee_frame).translation;
@@ -163,6 +174,7 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
 
     const size_t in_contact = step->contacts.size();
     step = &plant.step(torque);
+    if (joint_torque_feedback) joint_torque_feedback->update(step->report->applied_torque, step->report->joint_torque);
     metrics.sampleStep(t, period, *step);
     if (step->status != PlantStatus::Ok) break;
     if (options.progress && metrics.duration() >= last_progress + 1.0 - 1e-9) {
@@ -197,8 +209,9 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
 
 ScenarioSummary runScenario(const Scenario& scenario, const RunOptions& options) {
   const Model model = loadUrdf(scenario.model_path);
-  const std::unique_ptr<Plant> plant = makePlant(scenario, model);
-  return runScenario(scenario, *plant, options);
+  const Scenario calibrated = calibrateScenario(scenario, model);
+  const std::unique_ptr<Plant> plant = makePlant(calibrated, model);
+  return runScenario(calibrated, *plant, options);
 }
 
 }  // namespace cfmpc

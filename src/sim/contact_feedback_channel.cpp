@@ -53,7 +53,21 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
       fail("residual_floor", 0.0, "> 0 N m when the sensors have no noise (the residual's σ would be 0)");
     MomentumObserverSettings observer = p.observer;
     observer.sample_period = settings_.update_period;
-    observer_ = std::make_unique<MomentumObserver>(*model, observer);
+    // A load-data determination's estimate, where its torque is significant at one of its poses, is
+    // the observer's model: the payload's inertia as well as its weight, the same model the
+    // controller is handed (the tare then has only the remaining offset to take).
+    Model observed = *model;
+    bool calibrated = false;
+    if (!p.gravity.links.empty() && !p.gravity.calibration.empty()) {
+      GravityParameterEstimator calibration(*model, p.gravity);
+      for (const GravitySample& sample : p.gravity.calibration) {
+        const Eigen::VectorXd sigma = calibration.gravityErrorDeviation(sample.q);
+        const Eigen::VectorXd error = calibration.gravityError(sample.q);
+        calibrated |= (error.cwiseAbs().array() > 3.0 * sigma.array()).any();
+      }
+      if (calibrated) setIdentifiedInertias(*model, p.gravity, calibration.parameters(), observed);
+    }
+    observer_ = std::make_unique<MomentumObserver>(observed, observer);
     // After the observer, which has checked its gain.
     const double shortest = p.observerSettleTime() + settings_.update_period;
     if (!(std::isfinite(p.tare_time) && (p.tare_time == 0.0 || p.tare_time >= shortest)))
@@ -64,7 +78,8 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
     residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
     tare_ = corrected_ = Eigen::VectorXd::Zero(model->nv());
-    if (!p.gravity.links.empty()) gravity_ = std::make_unique<GravityParameterEstimator>(*model, p.gravity);
+    if (!p.gravity.links.empty() && p.gravity.calibration.empty())
+      gravity_ = std::make_unique<GravityParameterEstimator>(*model, p.gravity);
     tare_q_ = Eigen::VectorXd::Zero(model->nq());
     gravity_at_tare_ = gravity_error_ = Eigen::VectorXd::Zero(model->nv());
   }

@@ -74,14 +74,16 @@ int main(int argc, char** argv) {
   try {
     if (!feedback) overrides.emplace_back("controller.use_contact_feedback=false");
     if (!engine.empty()) overrides.emplace_back("plant.engine=" + engine);
-    const cfmpc::Scenario scenario = cfmpc::loadScenario(file, overrides);
+    const cfmpc::Scenario loaded = cfmpc::loadScenario(file, overrides);
     cfmpc::RunOptions options;
-    const bool mujoco = scenario.plant_engine == cfmpc::PlantEngine::Mujoco;
+    const bool mujoco = loaded.plant_engine == cfmpc::PlantEngine::Mujoco;
     options.output_directory =
-        out.empty() ? "out/" + scenario.name + (feedback ? "" : "_no_feedback") + (mujoco ? "_mujoco" : "") : out;
+        out.empty() ? "out/" + loaded.name + (feedback ? "" : "_no_feedback") + (mujoco ? "_mujoco" : "") : out;
     options.plots = plots;
     options.progress = &std::cerr;
-    const cfmpc::Model model = cfmpc::loadUrdf(scenario.model_path);
+    const cfmpc::Model model = cfmpc::loadUrdf(loaded.model_path);
+    // The load-data determination first, where the file asks for one: on a plant of its own.
+    const cfmpc::Scenario scenario = cfmpc::calibrateScenario(loaded, model);
     const std::unique_ptr<cfmpc::Plant> plant = cfmpc::makePlant(scenario, model);
     cfmpc::ScenarioSummary summary;
     if (render) {

@@ -15,3 +15,4 @@ cfmpc_add_counting_test(test_estimation_allocation test_estimation_allocation.cp
 # The offset-free MPC's estimates: the arm's gravity parameters, and the disturbance it hands on.
 cfmpc_add_test(test_estimation_gravity_parameter_estimator test_gravity_parameter_estimator.cpp)
 cfmpc_add_test(test_estimation_disturbance_estimator test_disturbance_estimator.cpp)
+cfmpc_add_test(test_estimation_joint_torque_feedback test_joint_torque_feedback.cpp)

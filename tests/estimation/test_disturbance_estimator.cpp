@@ -16,6 +16,7 @@
 #include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/model_errors.hpp"
+#include "support/random_states.hpp"
 
 namespace cfmpc {
 namespace {
@@ -131,6 +132,52 @@ TEST(DisturbanceEstimator, LearnsNothingAtAContactsOnset) {
   EXPECT_FALSE(e.learning());
   EXPECT_LT((e.disturbance() - after_onset).cwiseAbs().maxCoeff(), 2e-3);  // the output low-pass settling the onset share
   EXPECT_LT(e.unexplained().cwiseAbs().maxCoeff(), 0.01);  // the feedback explains the push
+}
+
+// Exact samples of a load-data determination (eight poses) in the settings: the estimate hands the
+// payload on at the first update, before any tare, as the point mass it is, and d̂ holds nothing of
+// it. (With its neighbours identified too, the wrist's links share a point: the prior splits the
+// weight there between them, most of it to the payload, whose prior is the widest.) A model without
+// error calibrated the same way hands on nothing at all.
+TEST(DisturbanceEstimator, HandsACalibratedPayloadOnFromTheStart) {
+  ModelErrors errors;
+  errors.payload_mass = 0.6;
+  errors.payload_center = Eigen::Vector3d(0.03, -0.02, 0.06);
+  errors.payload_frame = "lwr_flange";
+  const Model truth = withMassErrors(lwr(), errors);
+  int link = 0;
+  const Inertia truth_payload = errors.payload(lwr(), link);
+  const auto calibrated = [&](const Model& arm) {
+    DisturbanceEstimatorSettings s = settings();
+    s.gravity.links = {7};
+    s.gravity.payload_link = 7;
+    s.gravity.torque_noise = 1e-6;
+    test::RandomStates random(lwr(), 31);
+    Data nominal(lwr()), true_data(arm);
+    for (int i = 0; i < 8; ++i) {
+      GravitySample sample;
+      sample.q = random.configuration();
+      sample.gravity_error = gravityTorque(arm, true_data, sample.q) - gravityTorque(lwr(), nominal, sample.q);
+      s.gravity.calibration.push_back(sample);
+    }
+    return s;
+  };
+  DisturbanceEstimator e(lwr(), calibrated(truth));
+  Data data(truth);
+  double t = 0.0;
+  e.reset(kPose, Eigen::VectorXd::Zero(7), t);
+  hold(e, t, kPeriod, gravityTorque(truth, data, kPose));
+  EXPECT_NEAR(e.payload().mass, 0.6, 1e-6);
+  EXPECT_LT((e.payload().center - truth_payload.com).norm(), 1e-6);
+  EXPECT_LT(e.disturbance().cwiseAbs().maxCoeff(), 1e-6);
+
+  DisturbanceEstimator as_modelled(lwr(), calibrated(lwr()));
+  as_modelled.reset(kPose, Eigen::VectorXd::Zero(7), 0.0);
+  double t2 = 0.0;
+  Data nominal(lwr());
+  hold(as_modelled, t2, 2.0, gravityTorque(lwr(), nominal, kPose));
+  EXPECT_EQ(as_modelled.payload().mass, 0.0);
+  EXPECT_EQ(as_modelled.disturbance(), Eigen::VectorXd::Zero(7));
 }
 
 // An arm as modelled: the estimate hands on exactly nothing, no payload and a zero d̂, so that the

@@ -17,6 +17,7 @@
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/estimation/contact_particle_filter.hpp"
 #include "cfmpc/estimation/disturbance_estimator.hpp"
+#include "cfmpc/estimation/joint_torque_feedback.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "support/count_allocations.hpp"
@@ -133,15 +134,21 @@ TEST(ContactParticleFilterAllocation, UpdateAllocatesNothing) {
 #endif
 }
 
-// DisturbanceEstimator::update over the tare and after it, with a payload identified on link 7,
-// the remainder on, a contact fed back for a while (learning held) and a non-finite reading.
+// DisturbanceEstimator::update over the tare and after it, every link identified from a calibration
+// with a payload on link 7, the remainder on, a contact fed back for a while (learning held) and a
+// non-finite reading; and the joint torque feedback beside it.
 #ifndef CFMPC_TEST_NO_ALLOCATION_COUNTING
 TEST(DisturbanceEstimatorAllocation, UpdateAllocatesNothing) {
   const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
   DisturbanceEstimatorSettings settings;
-  settings.gravity.links = {7};
+  settings.gravity.links = {2, 3, 4, 5, 6, 7};
   settings.gravity.payload_link = 7;
+  for (int i = 0; i < 3; ++i)
+    settings.gravity.calibration.push_back(
+        {Eigen::VectorXd::Constant(7, 0.3 * i), Eigen::VectorXd::Constant(7, 0.1 * (i + 1))});
   settings.remainder_time_constant = 0.5;
+  JointTorqueFeedback feedback(7, {});
+  Eigen::VectorXd applied(7);
   DisturbanceEstimator estimator(model, settings);
   Data data(model);
   const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.2).finished();
@@ -163,6 +170,8 @@ TEST(DisturbanceEstimatorAllocation, UpdateAllocatesNothing) {
                        touching ? Span<ContactFeedback>(contact) : Span<ContactFeedback>());
       learned += estimator.learning();
       refused += !estimator.ok();
+      applied = tau + feedback.compensation();
+      feedback.update(applied, tau);
     }
     allocations = counter.count();
   }

@@ -7,12 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cfmpc/dynamics/gravity_regressor.hpp"
+#include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/estimation/gravity_parameter_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
@@ -134,6 +137,63 @@ TEST(GravityParameterEstimator, OnlineMemoryFollowsAChangeAndDoesNotWindUp) {
   for (Eigen::Index i = 0; i < sigma.size(); ++i) EXPECT_LE(sigma(i), prior(i) * (1.0 + 1e-9)) << i;
   // and what the pose does excite is known: the gravity error there is predicted.
   EXPECT_LT((still.gravityError(one.q) - one.gravity_error).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// A load-data determination in the settings is the prior: the estimate starts from the static
+// identification of its samples (to 1e-12), reset returns to it, and a memory forgets toward it. After
+// samples of another payload, one sample a hundred memories later leaves the calibration and that
+// sample alone.
+TEST(GravityParameterEstimator, ACalibrationIsThePriorItStartsFromAndForgetsToward) {
+  const Model light = withMassErrors(lwr(), payloadOf(0.5, Eigen::Vector3d(0.02, 0, 0.05)));
+  const Model heavy = withMassErrors(lwr(), payloadOf(1.5, Eigen::Vector3d(0, -0.03, 0.05)));
+  GravityParameterSettings settings = payloadSettings(0.01);
+  settings.calibration = samples(light, 8, 0.0, 11);
+  const GravityParameterEstimator identified = identifyGravityParameters(lwr(), payloadSettings(0.01), settings.calibration);
+  settings.memory = 0.5;
+  GravityParameterEstimator estimator(lwr(), settings);
+  EXPECT_LT((estimator.parameters() - identified.parameters()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((estimator.standardDeviations() - identified.standardDeviations()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(estimator.samples(), 0);
+  for (const GravitySample& s : samples(heavy, 400, 0.0, 12)) ASSERT_TRUE(estimator.add(s.q, s.gravity_error, 0.01));
+  EXPECT_GT(estimator.payload(0).mass, 1.0);  // it learned the heavy one
+  const GravitySample late = samples(light, 1, 0.0, 13).front();
+  ASSERT_TRUE(estimator.add(late.q, late.gravity_error, 50.0));
+  std::vector<GravitySample> both = settings.calibration;
+  both.push_back(late);
+  const GravityParameterEstimator expected = identifyGravityParameters(lwr(), payloadSettings(0.01), both);
+  EXPECT_LT((estimator.parameters() - expected.parameters()).cwiseAbs().maxCoeff(), 1e-9);
+  estimator.reset();
+  EXPECT_LT((estimator.parameters() - identified.parameters()).cwiseAbs().maxCoeff(), 1e-12);
+
+  settings.calibration[3].gravity_error(2) = std::nan("");
+  try {
+    GravityParameterEstimator bad(lwr(), settings);
+    ADD_FAILURE() << "a non-finite calibration sample was taken";
+  } catch (const std::invalid_argument& error) {
+    EXPECT_NE(std::string(error.what()).find("calibration[3]"), std::string::npos) << error.what();
+  }
+}
+
+// What the samples know of the torque at q: √diag(Y Σ Yᵀ), against the covariance and the
+// regressor computed apart. Every link identified from three poses (21 torques for 24 parameters):
+// the torque at the poses is known to within a sample's noise.
+TEST(GravityParameterEstimator, TheTorquesDeviationIsTheCovarianceThroughTheRegressor) {
+  GravityParameterSettings settings = payloadSettings(0.05);
+  settings.links = {2, 3, 4, 5, 6, 7};
+  const std::vector<GravitySample> poses = samples(lwr(), 3, 0.0, 21);
+  GravityParameterEstimator estimator = identifyGravityParameters(lwr(), settings, poses);
+  const Eigen::MatrixXd covariance = estimator.covariance();
+  Data data(lwr());
+  Eigen::MatrixXd Y(7, 24);
+  for (const Eigen::VectorXd& q : {poses[0].q, samples(lwr(), 1, 0.0, 22).front().q}) {
+    forwardKinematics(lwr(), data, q);
+    gravityRegressor(lwr(), data, settings.links, Y);
+    const Eigen::VectorXd expected = (Y * covariance * Y.transpose()).diagonal().cwiseSqrt();
+    const Eigen::VectorXd deviation = estimator.gravityErrorDeviation(q);
+    EXPECT_LT((deviation - expected).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, expected.maxCoeff()));
+  }
+  const Eigen::VectorXd at_a_pose = estimator.gravityErrorDeviation(poses[0].q);
+  EXPECT_LT(at_a_pose.maxCoeff(), 0.05);
 }
 
 TEST(GravityParameterEstimator, RefusesNonFiniteSamplesAndBadSettings) {

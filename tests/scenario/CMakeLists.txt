@@ -40,3 +40,7 @@ if(CFMPC_HAVE_MUJOCO)
   cfmpc_add_test(test_scenario_figures_mujoco test_scenario_figures_mujoco.cpp LIBS cfmpc::scenario LABELS mujoco)
   target_compile_definitions(test_scenario_figures_mujoco PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")
 endif()
+
+# The load-data determination on the built-in plant: its samples, what they identify, its errors.
+cfmpc_add_test(test_scenario_gravity_calibration test_gravity_calibration.cpp LIBS cfmpc::scenario)
+target_compile_definitions(test_scenario_gravity_calibration PRIVATE CFMPC_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/examples/scenarios")

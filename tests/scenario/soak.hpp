@@ -252,8 +252,9 @@ inline SoakReport runSoak(const SoakOptions& options) {
     }
   };
   const auto wall = std::chrono::steady_clock::now();
-  const std::unique_ptr<Plant> plant = makePlant(scenario, model);
-  report.summary = runScenario(scenario, *plant, run);
+  const Scenario calibrated = calibrateScenario(scenario, model);  // the file's load-data determination
+  const std::unique_ptr<Plant> plant = makePlant(calibrated, model);
+  report.summary = runScenario(calibrated, *plant, run);
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall).count();
   report.simulated = report.summary.duration;
   return report;

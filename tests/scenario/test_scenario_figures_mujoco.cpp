@@ -50,9 +50,9 @@ TEST(MujocoScenarioFigures, ObstacleWithoutFeedbackPushesHard) {
 }
 
 // An unknown kilogram at the flange, its center 5 cm out: the controller's model is that much too
-// light. With the offset-free MPC the payload is identified from the joint torque sensors in the
-// first second and the obstacle stays below the barrier, every update Ok; without it the sagging arm
-// meets the box early and bounces on it far past 15 N.
+// light. With the offset-free MPC (as shipped) the payload is identified from the joint torque sensors
+// in the load-data determination before the task and the obstacle stays below the barrier, every
+// update Ok; without it the sagging arm meets the box early and bounces on it far past 15 N.
 TEST(MujocoScenarioFigures, ObstacleWithAnUnknownKilogramAtTheFlange) {
   auto overrides = onAFrictionalBox(onMujoco(test::shortObstacle()));
   overrides.push_back("plant.payload={mass: 1.0, center: [0, 0, 0.05], frame: lwr_flange}");
@@ -66,8 +66,10 @@ TEST(MujocoScenarioFigures, ObstacleWithAnUnknownKilogramAtTheFlange) {
   ASSERT_EQ(s.status_counts.size(), 1u);
   EXPECT_EQ(s.status_counts[0].first, "ok");
   ASSERT_TRUE(s.disturbance.present);
-  ASSERT_EQ(s.disturbance.at_end.size(), 1u);
-  EXPECT_NEAR(s.disturbance.at_end[0].mass, 1.0, 0.05);
+  ASSERT_FALSE(s.disturbance.at_end.empty());
+  EXPECT_EQ(s.disturbance.at_end.back().link, 7);
+  EXPECT_NEAR(s.disturbance.at_end.back().mass, 1.0, 0.05);
+  overrides.push_back("disturbance.enabled=false");
   const ScenarioSummary without = runScenario(loadScenario(kObstacle, overrides));
   EXPECT_GT(without.max_contact_force_N, 30.0);
 }

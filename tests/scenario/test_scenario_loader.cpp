@@ -92,6 +92,21 @@ metrics:)"));
   EXPECT_FALSE(proprioceptive.disturbance.learn_after_tare);
   EXPECT_FALSE(loadScenario(path, {"disturbance.enabled=false"}).disturbance_estimation);
   EXPECT_FALSE(loadScenario(writeFile("no_disturbance", kValid)).disturbance_estimation);
+  EXPECT_TRUE(s.gravity_calibration.poses.empty());
+  EXPECT_FALSE(s.joint_torque_feedback);
+  // A load-data determination's poses and the joint torque feedback; neither with the estimate off.
+  const Scenario c = loadScenario(path, {"disturbance.calibration={poses: [[0, -0.4, 0, 1.4, 0, 0.6, 0]], settle_time: 2}",
+                                         "disturbance.joint_torque_feedback={time_constant: 0.005}"});
+  ASSERT_EQ(c.gravity_calibration.poses.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.gravity_calibration.poses[0](5), 0.6);
+  EXPECT_DOUBLE_EQ(c.gravity_calibration.settle_time, 2.0);
+  EXPECT_DOUBLE_EQ(c.gravity_calibration.move_time, GravityCalibrationSettings{}.move_time);
+  ASSERT_TRUE(c.joint_torque_feedback);
+  EXPECT_DOUBLE_EQ(c.joint_torque_feedback->time_constant, 0.005);
+  EXPECT_DOUBLE_EQ(c.joint_torque_feedback->limit, JointTorqueFeedbackSettings{}.limit);
+  EXPECT_DOUBLE_EQ(c.joint_torque_feedback->sample_period, c.plant.control_period);
+  EXPECT_TRUE(c.disturbance.gravity.calibration.empty());  // measured by calibrateScenario, not read
+  EXPECT_FALSE(loadScenario(path, {"disturbance.joint_torque_feedback={}", "disturbance.enabled=false"}).joint_torque_feedback);
 }
 
 // plant: a material without friction_coefficient is frictionless whatever the engine; the model
@@ -253,6 +268,18 @@ INSTANTIATE_TEST_SUITE_P(
                   "expected one of gravity_links"},
         ErrorCase{"disturbance_negative_hold", "metrics:", "disturbance: {contact_hold: -1}\nmetrics:",
                   "disturbance.contact_hold", "expected a finite number >= 0 s"},
+        ErrorCase{"calibration_pose_beyond_limits", "metrics:",
+                  "disturbance: {gravity_links: [7], calibration: {poses: [[0, 2.5, 0, 0, 0, 0, 0]]}}\nmetrics:",
+                  "disturbance.calibration.poses.0", "expected joint positions within the limits of the model; joint 2"},
+        ErrorCase{"calibration_without_links", "metrics:",
+                  "disturbance: {calibration: {poses: [[0, 0, 0, 0, 0, 0, 0]]}}\nmetrics:", "disturbance.calibration",
+                  "expected gravity_links to identify"},
+        ErrorCase{"calibration_hold_too_short", "metrics:",
+                  "disturbance: {gravity_links: [7], calibration: {poses: [[0, 0, 0, 0, 0, 0, 0]], maximum_hold: 1}}\nmetrics:",
+                  "disturbance.calibration", "expected maximum_hold >= settle_time + average_time"},
+        ErrorCase{"joint_torque_feedback_negative_limit", "metrics:",
+                  "disturbance: {joint_torque_feedback: {limit: -1}}\nmetrics:", "disturbance.joint_torque_feedback.limit",
+                  "expected a finite number > 0 N m"},
         ErrorCase{"unknown_payload_frame", "metrics:", "plant: {payload: {mass: 1.0, frame: tool0}}\nmetrics:",
                   "plant.payload.frame", "expected a frame of the model"},
         ErrorCase{"impedance_out_of_range", "metrics:", "plant: {engine: mujoco, mujoco: {impedance: 1.5}}\nmetrics:",

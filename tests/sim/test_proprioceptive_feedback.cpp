@@ -16,6 +16,7 @@
 #include "cfmpc/dynamics/crba.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/estimation/gravity_parameter_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/contact_feedback_channel.hpp"
 #include "cfmpc/sim/model_errors.hpp"
@@ -293,6 +294,52 @@ TEST(ProprioceptiveFeedback, TheTareTakesOutTheModelsErrorAtRest) {
   EXPECT_EQ(found.link, 7);
   EXPECT_LE((found.point - point).norm(), 1e-3);
   EXPECT_LE((found.force - force).norm(), 0.1);
+}
+
+// A load-data determination's samples in the gravity settings: the observer's model is the identified
+// one (a 1 kg payload 5 cm out, on link 7, exact samples at four poses), so that after a tare at one
+// pose, at another the payload's weight is no contact: nothing is reported and the tared residual
+// stays at the noise floor. Without the calibration (no gravity links) the same move reports the
+// weight as a contact.
+TEST(ProprioceptiveFeedback, ACalibratedPayloadIsTheObserversModel) {
+  const Model model = loadUrdf(kLwr);
+  ModelErrors errors;
+  errors.payload_mass = 1.0;
+  errors.payload_center = Eigen::Vector3d(0.0, 0.0, 0.05);
+  errors.payload_frame = "lwr_flange";
+  const Model truth = withMassErrors(model, errors);
+  Data data(model), true_data(truth);
+  const Eigen::VectorXd other = (Eigen::VectorXd(7) << 0.3, 0.2, -0.4, -1.6, 0.9, -0.5, 1.0).finished();
+  std::vector<GravitySample> samples;
+  for (const Eigen::VectorXd& q : {kPose, other, Eigen::VectorXd(kPose + Eigen::VectorXd::Constant(7, 0.4)),
+                                   Eigen::VectorXd(kPose - Eigen::VectorXd::Constant(7, 0.5))})
+    samples.push_back({q, gravityTorque(truth, true_data, q) - gravityTorque(model, data, q)});
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  const auto reported = [&](bool calibrated, double& residual) {
+    ContactFeedbackChannelSettings s = proprioceptive();
+    s.proprioceptive.position_noise = s.proprioceptive.velocity_noise = s.proprioceptive.torque_noise = 0.0;
+    if (calibrated) {
+      s.proprioceptive.gravity.links = {7};
+      s.proprioceptive.gravity.payload_link = 7;
+      s.proprioceptive.gravity.calibration = samples;
+    }
+    ContactFeedbackChannel channel(model, s);
+    if (calibrated) EXPECT_NEAR(channel.observer()->model().link(7).inertia.mass, model.link(7).inertia.mass + 1.0, 1e-3);
+    int periods = 0;
+    for (int i = 0; i <= 3000; ++i) {
+      const Eigen::VectorXd& q = i < 1500 ? kPose : other;  // tared at kPose, then at rest at the other pose
+      channel.update(1e-3 * i, Span<TrueContact>(), JointSensing{q, v, gravityTorque(truth, true_data, q)});
+      if (i > 2000 && !channel.feedback().empty()) ++periods;
+    }
+    residual = (channel.observer()->residual() - channel.tare()).cwiseAbs().maxCoeff();
+    return periods;
+  };
+  double residual = 0.0;
+  EXPECT_EQ(reported(true, residual), 0);
+  EXPECT_LT(residual, 0.01);
+  std::printf("calibrated: tared residual at the other pose %.2e N m\n", residual);
+  EXPECT_GT(reported(false, residual), 900) << "the payload's weight at another pose is a contact without the calibration";
+  EXPECT_GT(residual, 1.0);
 }
 
 // A hand (r = 2 cm, 1e3 N/m) presses link 7's cylinder (r = 4 cm, 3 cm long, centred 6.3 cm up the

@@ -29,14 +29,16 @@
 //    parameters' prior lets it be.
 // Held, d̂ is still the gravity error at the current q.
 //
-// What is handed on, from the end of the tare: each link's parameters where one of them differs from
-// zero by more than `significance` standard deviations, low-passed (output_time_constant); on the payload link, where
-// its mass is positive, as a point mass for the controller's model (payload(), Controller::
+// What is handed on, from the end of the tare (from the start, where settings.gravity.calibration
+// holds a load-data determination's samples): all the identified parameters, where the gravity
+// error they predict at q exceeds `significance` times its standard deviation on some joint,
+// low-passed (output_time_constant); on the payload link, where its mass is positive and its center
+// within the prior's reach, as a point mass for the controller's model (payload(), Controller::
 // setLinkInertia: the OCP then predicts the payload's inertia as well as its weight, and its weight
 // with the derivative the plan needs); the rest as the known joint torque d̂ = −Y(q) Δφ_rest (+ the
-// remainder), low-passed too. A model without error hands on nothing at all. Joint friction loss (Coulomb
-// friction, sign(q̇) F) flips with the direction of motion: no gravity parameter takes it, and the
-// remainder, a low-pass, would carry only its mean over τ_d.
+// remainder), low-passed too. A model without error hands on nothing at all. The joints' own friction, damping
+// and rotor inertia act on the motor's side of τ_J, unseen here; they are the joint torque
+// feedback's (joint_torque_feedback.hpp), which takes them out of the command.
 //
 // Sized once; update() allocates nothing and throws nothing.
 
@@ -71,7 +73,7 @@ struct DisturbanceEstimatorSettings {
   // 1.4e-4 kg m², a 60 rad/s mode that a 25 ms node cannot see, and evaluated at each q̃ it closes
   // that spring around the joint. 0: none.
   double output_time_constant = 0.1;
-  double significance = 3.0;  // [σ] a link's parameters are handed on where one is beyond this many
+  double significance = 3.0;  // [σ] the parameters are handed on where their torque is beyond this many
   // [rad/s] learning only while every joint is slower: the residual of a moving arm also holds the
   // inertia the model misses, (M − M_true) q̈ and its Coriolis terms, which no gravity parameter
   // explains; nearly at rest it is the weight alone.
@@ -142,7 +144,8 @@ class DisturbanceEstimator {
   std::uint32_t contact_links_ = 0;       // bit k: link k had feedback at the last update
   double gravity_time_ = 0.0;
   int samples_since_gravity_ = 0;
-  bool learning_ = false, ok_ = true, started_ = false;
+  bool learning_ = false, ok_ = true;
+  bool handed_on_ = false;                // whether anything was handed on since reset
 };
 
 }  // namespace cfmpc

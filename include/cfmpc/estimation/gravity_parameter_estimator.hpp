@@ -18,7 +18,9 @@
 // the online mode forgets toward the prior, never below it, so that the estimate cannot wind up in
 // a direction that motion stops exciting:
 //     Λ ← f Λ + (1 − f) Λ₀ + Yᵀ Y / σ²,   η ← f η + Yᵀ e / σ²,   Δφ = Λ⁻¹ η,   f = e^(−elapsed/memory).
-// A static identification is memory 0 (f = 1): every sample weighs alike.
+// A static identification is memory 0 (f = 1): every sample weighs alike. A load-data determination
+// done before (settings.calibration: samples at rest, a few poses) is part of the prior: Λ₀ and η₀
+// hold it, the estimate starts from it and the memory forgets toward it, never below it.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
@@ -28,6 +30,12 @@
 #include "cfmpc/model/model.hpp"
 
 namespace cfmpc {
+
+// A configuration q at rest and the gravity error e = g_true(q) − g(q) measured there.
+struct GravitySample {
+  Eigen::VectorXd q;              // nq [rad]
+  Eigen::VectorXd gravity_error;  // nv [N m]
+};
 
 struct GravityParameterSettings {
   // The links whose mass and first moment are identified (1..n, each once): {n} for a payload at the
@@ -44,6 +52,9 @@ struct GravityParameterSettings {
   double payload_moment_prior = 0.2;  // [kg m]: 2 kg within 10 cm
   double torque_noise = 0.1;   // σ [N m] of a sample's error on each joint
   double memory = 0.0;         // [s] of the online estimate; 0: samples never forgotten (static)
+  // A load-data determination's samples at rest (scenario/gravity_calibration.hpp measures them):
+  // taken into the prior, never forgotten. Empty: the tolerance alone.
+  std::vector<GravitySample> calibration;
 };
 
 // A payload (or a link's mass error) as a point mass: its mass and center, link frame.
@@ -58,10 +69,11 @@ struct PayloadEstimate {
 class GravityParameterEstimator {
  public:
   // Throws std::invalid_argument naming a bad setting: links empty, repeated or outside 1..n, a prior
-  // or noise not finite and > 0, a memory not finite and ≥ 0.
+  // or noise not finite and > 0, a memory not finite and ≥ 0, a calibration sample of the wrong size
+  // or not finite.
   GravityParameterEstimator(const Model& model, const GravityParameterSettings& settings);
 
-  // Back to the prior: Δφ = 0.
+  // Back to the prior: Δφ = 0, or the calibration's estimate.
   void reset();
 
   // One sample: the gravity error e [N m] (nv) at q (nq); `elapsed` [s] since the previous sample, what
@@ -78,6 +90,10 @@ class GravityParameterEstimator {
   const Eigen::VectorXd& standardDeviations() const { return sigma_; }
   // The gravity error the estimate predicts at q, Y(q) Δφ [N m] (nv). No allocation.
   const Eigen::VectorXd& gravityError(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  // σ of that prediction, √diag(Y(q) Σ Y(q)ᵀ) [N m] (nv): what the samples know of the torque at q,
+  // where each parameter alone may be known poorly (a link's mass and its neighbour's at the same
+  // point are known only together). No allocation.
+  const Eigen::VectorXd& gravityErrorDeviation(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
   // The same for other parameters (p = 4 links): Y(q) φ. No allocation.
   const Eigen::VectorXd& gravityErrorOf(const Eigen::Ref<const Eigen::VectorXd>& q,
                                         const Eigen::Ref<const Eigen::VectorXd>& parameters) noexcept;
@@ -95,23 +111,36 @@ class GravityParameterEstimator {
   GravityParameterSettings settings_;
   Data data_;
   Eigen::MatrixXd regressor_;         // nv x p, Y(q) of the last sample or prediction
-  Eigen::MatrixXd prior_information_;  // p x p, Λ₀ = Σ₀⁻¹ (diagonal)
+  Eigen::MatrixXd prior_information_;  // p x p, Λ₀ = Σ₀⁻¹ and the calibration's information
+  Eigen::VectorXd prior_information_vector_;  // p, η₀: the calibration's (0 without)
   Eigen::MatrixXd information_;        // p x p, Λ
   Eigen::VectorXd information_vector_;  // p, η
   Eigen::VectorXd parameters_;         // p, Δφ
   Eigen::VectorXd prediction_;         // nv, Y(q) Δφ
   Eigen::VectorXd sigma_;              // p, √diag(Λ⁻¹)
   Eigen::VectorXd unit_;               // p, scratch: a column of L⁻¹
+  Eigen::VectorXd deviation_;          // nv, √diag(Y Σ Yᵀ)
   Eigen::LLT<Eigen::MatrixXd> factor_;  // of Λ
   int samples_ = 0;
 };
 
+// Link `link`'s inertia with identified errors (Δm, Δh) of its mass and first moment, for a model
+// that is to weigh what the samples say: as a payload, a point mass Δm at Δh/Δm added to the nominal
+// body, where Δm > 0 and that point lies within twice the prior's reach (payload_moment_prior /
+// payload_mass_prior) of the link's origin; else the body's own mass and center moved, m' = m + Δm
+// and c' = (m c + Δh)/m', its rotational inertia scaled by m'/m (the mass scales, the shape stays).
+// m' is held at no less than half of m: a fit that halves a link is no mass error. Gravity, linear in
+// (m, m c), is then exactly the identified; the inertia is the one guess gravity cannot check.
+Inertia identifiedInertia(const Inertia& nominal, double mass_error, const Eigen::Vector3d& moment_error,
+                          const GravityParameterSettings& settings, bool payload_link) noexcept;
+
+// `model`'s links of settings.links set to identifiedInertia of `parameters` (nominal's inertias the
+// starting point). No allocation.
+void setIdentifiedInertias(const Model& nominal, const GravityParameterSettings& settings,
+                           const Eigen::Ref<const Eigen::VectorXd>& parameters, Model& model) noexcept;
+
 // A static identification: the estimate after every sample (q_i, e_i) with settings.memory 0.
 // Throws std::invalid_argument on samples of the wrong sizes or not finite.
-struct GravitySample {
-  Eigen::VectorXd q;              // nq [rad]
-  Eigen::VectorXd gravity_error;  // nv [N m], g_true(q) − g(q)
-};
 GravityParameterEstimator identifyGravityParameters(const Model& model, GravityParameterSettings settings,
                                                     const std::vector<GravitySample>& samples);
 

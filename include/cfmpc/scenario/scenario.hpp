@@ -20,10 +20,13 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cfmpc/estimation/disturbance_estimator.hpp"
+#include "cfmpc/estimation/joint_torque_feedback.hpp"
+#include "cfmpc/scenario/gravity_calibration.hpp"
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/mpc/reference_trajectory.hpp"
 #include "cfmpc/mujoco/mujoco_plant_settings.hpp"
@@ -97,6 +100,13 @@ struct Scenario {
   // does not explain from the state and the applied torque, and the controller predicts with it.
   bool disturbance_estimation = false;
   DisturbanceEstimatorSettings disturbance;
+  // disturbance.calibration: a load-data determination before the task (gravity_calibration.hpp),
+  // run by calibrateScenario (scenario_plant.hpp) on a plant of its own; its samples then sit in
+  // disturbance.gravity.calibration and the proprioceptive channel's gravity settings.
+  GravityCalibrationSettings gravity_calibration;
+  // disturbance.joint_torque_feedback, with the estimate enabled: the joints' losses between drive
+  // and sensor taken out of the command (estimation/joint_torque_feedback.hpp).
+  std::optional<JointTorqueFeedbackSettings> joint_torque_feedback;
   double mujoco_impedance = MujocoPlantSettings{}.impedance;  // plant.mujoco.impedance
   std::vector<int> body_links;   // the links whose true contact force max_contact_force_N takes
   std::vector<ScenarioPhase> phases;

@@ -16,6 +16,12 @@ namespace cfmpc {
 // sub-step, a hand on a link the model has not, a URDF MuJoCo cannot read) and on the MuJoCo engine
 // where cfmpc was built without it.
 std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model);
+// The scenario with its load-data determination measured (scenario.gravity_calibration, on a plant
+// of its own from the initial state, with the world's obstacles but not its hands): the samples in disturbance.gravity.calibration and, where the
+// estimate is enabled, in the proprioceptive channel's gravity settings, so that the plant built
+// from the result carries them. Without calibration poses, or with the estimate off, the scenario as
+// it is. Throws what makePlant and measureGravityCalibration throw, naming the file.
+Scenario calibrateScenario(const Scenario& scenario, const Model& model);
 // Whether this build has the MuJoCo plant.
 bool mujocoPlantAvailable();
 

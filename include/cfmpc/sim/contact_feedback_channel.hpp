@@ -86,7 +86,9 @@ struct ProprioceptiveFeedbackSettings {
   // links empty: none). The tare's mean holds what the model gets wrong at the tare's configuration
   // only; as the arm moves, an unknown payload's weight would be taken for a contact. Identified, the
   // change of the model's gravity error since the tare, ê(q) − ê(q_tare), is taken out of τ̂_ext too,
-  // where the tare found an error beyond 3 standard deviations.
+  // where the tare found an error beyond 3 standard deviations. With gravity.calibration (a load-data
+  // determination's samples) the tare identifies nothing: the calibration's estimate, where its torque
+  // is beyond 3 σ at one of its poses, is the observer's model (setIdentifiedInertias).
   GravityParameterSettings gravity;
 
   // [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages the
