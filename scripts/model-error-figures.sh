@@ -46,6 +46,12 @@ flags_of() {  # variant plant
     tp3) echo "$(payload 0.45 -0.039 0.012 0.045) --set plant.link_mass_scale=[1.09,1.021,0.96,1.063,0.932,0.962,1.041]" ;;
     tp4) echo "$(payload 1.24 0.065 0.011 -0.06) --set plant.link_mass_scale=[1.01,0.985,1.093,1.084,0.947,1.08,1.082]" ;;
     tp5) echo "$(payload 2.0 0 0.0707 0.0707) --set plant.link_mass_scale=[1.1,1.1,1.1,1.1,1.1,1.1,1.1] $(joints "$2")" ;;
+    # Four more, drawn after the design was fixed (seed 2512), to check it where it was not tuned:
+    # VARIANTS="fp1 fp2 fp3 fp4".
+    fp1) echo "$(payload 1.5 -0.076 -0.004 0.029) --set plant.link_mass_scale=[0.907,1.03,0.988,1.016,1.025,1.066,1.09] $(joints "$2")" ;;
+    fp2) echo "$(payload 1.89 0.055 0.04 -0.037) --set plant.link_mass_scale=[0.923,0.939,1.066,0.933,0.913,0.945,0.972]" ;;
+    fp3) echo "$(payload 0.48 -0.057 0.009 0.06) --set plant.link_mass_scale=[1.063,1.058,1.002,0.938,1.098,0.988,1.035] $(joints "$2")" ;;
+    fp4) echo "$(payload 0.65 -0.044 -0.007 -0.084) --set plant.link_mass_scale=[1.022,0.983,1.057,0.998,1.059,1.048,0.95] $(joints "$2")" ;;
     *) echo "model-error-figures.sh: unknown variant $1" >&2; exit 2 ;;
   esac
 }

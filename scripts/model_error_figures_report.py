@@ -13,7 +13,8 @@ import sys
 
 PAPER = {"circle": (0.86, 0.58), "circle_with_human": (1.14, 0.89), "constant_pose": (0.20, 0.10)}
 VARIANTS = {"nominal": "as modelled", "lwr": "the LWR's errors", "p03": "0.3 kg at the flange", "p1": "1 kg at the flange",
-            "tp1": "test point 1", "tp2": "test point 2", "tp3": "test point 3", "tp4": "test point 4", "tp5": "test point 5"}
+            "tp1": "test point 1", "tp2": "test point 2", "tp3": "test point 3", "tp4": "test point 4", "tp5": "test point 5",
+            "fp1": "fresh point 1", "fp2": "fresh point 2", "fp3": "fresh point 3", "fp4": "fresh point 4"}
 
 
 def load(path):

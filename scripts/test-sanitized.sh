@@ -24,9 +24,9 @@ fi
 # without NDEBUG) and the real-time path (solver, box-QP, node model with contacts,
 # controller faults and its Eigen no-malloc run, simulator, the multi-threaded runner, the contact
 # estimator: momentum observer, least squares, particle filter, the proprioceptive channel; the
-# offset-free MPC: the gravity identification, the disturbance estimate, the joint torque feedback,
-# the load-data determination). Not here:
-# the dynamics-vs-KDL/MuJoCo comparisons, the cost and scenario-figure tests and the examples, whose
+# offset-free MPC: the gravity identification, the disturbance estimate, the joint torque feedback).
+# Not here: the dynamics-vs-KDL/MuJoCo comparisons, the cost and scenario-figure tests, the examples
+# and the load-data determination's (offline, 165 s instrumented: minutes of simulated holds), whose
 # code these already run, so that CI stays within its time (docs/notes/sanitizers.md).
 test_binaries=(
   test_model_urdf test_scenario_loader test_dynamics_argument_size
@@ -34,7 +34,7 @@ test_binaries=(
   test_mpc_controller_faults test_mpc_controller_eigen_no_malloc test_mpc_real_time_runner test_sim_simulator
   test_estimation_momentum_observer test_estimation_nonnegative_least_squares test_estimation_contact_particle_filter
   test_estimation_gravity_parameter_estimator test_estimation_disturbance_estimator test_estimation_joint_torque_feedback
-  test_sim_proprioceptive_feedback test_scenario_gravity_calibration
+  test_sim_proprioceptive_feedback
 )
 other_targets=(fuzz_replay_urdf fuzz_replay_scenario fuzz_replay_contact_feedback cfmpc_scenario cfmpc_fuzzers)
 all_targets="$(IFS=';'; echo "${test_binaries[*]};${other_targets[*]}")"
