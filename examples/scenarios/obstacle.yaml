@@ -69,7 +69,8 @@ world:
 # The offset-free MPC (docs/notes/model-errors.md): the robot's loop estimates from the joint torque
 # sensors what the controller's model of the links gets wrong (an unknown tool or payload, links
 # heavier than the datasheet) and the controller predicts with it. Before the task the arm runs a
-# load-data determination: turned 0.9 rad about joint 1, clear of the box, it holds six poses that
+# load-data determination (where the tool is mounted: without the world's obstacles and hands):
+# turned 0.9 rad about joint 1, it holds six poses that
 # turn the wrist about its three axes and the shoulder and elbow to three heights (a 2 s move and a
 # 2.5 s hold each, 27 s before t = 0). The samples identify every link's mass and first moment
 # (links 2-7; link 1 turns about the vertical and has no gravity torque) with the arm's tolerance as

@@ -50,11 +50,13 @@ std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
 Scenario calibrateScenario(const Scenario& scenario, const Model& model) {
   if (!scenario.disturbance_estimation || scenario.gravity_calibration.poses.empty()) return scenario;
   Scenario out = scenario;
-  // The workspace's obstacles stay; the task's people do not: a hand that presses during the task
-  // (one anchored to a link follows it anywhere) is not there while the robot calibrates.
-  Scenario without_hands = scenario;
-  without_hands.hands.clear();
-  const std::unique_ptr<Plant> plant = makePlant(without_hands, model);
+  // Where the tool is mounted, not in the task's world: neither its obstacles nor its people are
+  // there (a hand anchored to a link would follow it anywhere, and a box a few centimetres off its
+  // drawing would stand in the poses' way). The samples are the arm's and its tool's alone.
+  Scenario free = scenario;
+  free.hands.clear();
+  free.obstacles.clear();
+  const std::unique_ptr<Plant> plant = makePlant(free, model);
   plant->reset(scenario.initial_q, scenario.initial_v);
   try {
     out.disturbance.gravity.calibration = measureGravityCalibration(*plant, scenario.gravity_calibration);

@@ -17,7 +17,7 @@ namespace cfmpc {
 // where cfmpc was built without it.
 std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model);
 // The scenario with its load-data determination measured (scenario.gravity_calibration, on a plant
-// of its own from the initial state, with the world's obstacles but not its hands): the samples in disturbance.gravity.calibration and, where the
+// of its own from the initial state, in a free workspace: without the world's obstacles and hands): the samples in disturbance.gravity.calibration and, where the
 // estimate is enabled, in the proprioceptive channel's gravity settings, so that the plant built
 // from the result carries them. Without calibration poses, or with the estimate off, the scenario as
 // it is. Throws what makePlant and measureGravityCalibration throw, naming the file.
