@@ -156,25 +156,17 @@ const Eigen::VectorXd& DisturbanceEstimator::update(double time, const Eigen::Re
     // the torque is what the samples know (a mass and its first moment, a link's mass and its
     // neighbour's at the same point, are known only together), and a model without error then
     // hands on nothing.
-    const Eigen::VectorXd& sigma = gravity_->gravityErrorDeviation(q);
-    bool significant = false;
-    for (Eigen::Index i = 0; i < sigma.size(); ++i)
-      significant |= std::abs(disturbance_(i) - remainder_(i)) > settings_.significance * sigma(i);
+    const bool significant = gravity_->significantAt(q, settings_.significance);
     for (Eigen::Index i = 0; i < phi.size(); ++i) handed_(i) += alpha * ((significant ? phi(i) : 0.0) - handed_(i));
     rest_ = handed_;
     payload_.mass = 0.0;
     payload_.center.setZero();
     if (payload_at_ >= 0) {
-      // A payload is a positive mass with its center where the prior puts payloads: within twice the
-      // prior's reach, payload_moment_prior / payload_mass_prior, of the link's origin. Anything else
-      // on that link (a mass near zero, whose first moment over it would put a point mass metres away,
-      // and its inertia with it) is an error like other links': d̂. Not a test of the mass against
-      // its σ: at the wrist the link's mass and its neighbours' are known only together, and the σ of
-      // each stays large where their sum, the weight gravity sees, is known well.
+      // Anything on that link that is no payload is an error like other links': d̂. Not a test of the
+      // mass against its σ: at the wrist the link's mass and its neighbours' are known only together,
+      // and the σ of each stays large where their sum, the weight gravity sees, is known well.
       const double mass = handed_(payload_at_);
-      const GravityParameterSettings& g = settings_.gravity;
-      if (mass > 0.0 &&
-          handed_.segment<3>(payload_at_ + 1).norm() <= 2.0 * mass * g.payload_moment_prior / g.payload_mass_prior) {
+      if (isPayload(mass, handed_.segment<3>(payload_at_ + 1), settings_.gravity)) {
         payload_.mass = mass;
         payload_.center = handed_.segment<3>(payload_at_ + 1) / mass;
         rest_.segment<4>(payload_at_).setZero();

@@ -77,8 +77,8 @@ GravityParameterEstimator::GravityParameterEstimator(const Model& model, const G
   sigma_ = Eigen::VectorXd::Zero(p);
   unit_ = Eigen::VectorXd::Zero(p);
   deviation_ = Eigen::VectorXd::Zero(model_.nv());
+  regressor_q_ = Eigen::VectorXd::Zero(model_.nq());
   factor_ = Eigen::LLT<Eigen::MatrixXd>(p);
-  const double weight = 1.0 / (settings_.torque_noise * settings_.torque_noise);
   for (size_t i = 0; i < settings_.calibration.size(); ++i) {
     const GravitySample& sample = settings_.calibration[i];
     if (sample.q.size() != model_.nq() || sample.gravity_error.size() != model_.nv() || !sample.q.allFinite() ||
@@ -87,10 +87,7 @@ GravityParameterEstimator::GravityParameterEstimator(const Model& model, const G
                                   std::to_string(sample.q.size()) + " and an error of size " +
                                   std::to_string(sample.gravity_error.size()) + ", expected " +
                                   std::to_string(model_.nq()) + " and " + std::to_string(model_.nv()) + ", all finite");
-    forwardKinematics(model_, data_, sample.q);
-    gravityRegressor(model_, data_, settings_.links, regressor_);
-    prior_information_.noalias() += weight * regressor_.transpose() * regressor_;
-    prior_information_vector_.noalias() += weight * regressor_.transpose() * sample.gravity_error;
+    accumulate(sample.q, sample.gravity_error, prior_information_, prior_information_vector_);
   }
   reset();
 }
@@ -125,14 +122,37 @@ bool GravityParameterEstimator::add(const Eigen::Ref<const Eigen::VectorXd>& q,
     information_ = f * information_ + (1.0 - f) * prior_information_;
     information_vector_ = f * information_vector_ + (1.0 - f) * prior_information_vector_;
   }
-  forwardKinematics(model_, data_, q);
-  gravityRegressor(model_, data_, settings_.links, regressor_);
-  const double weight = 1.0 / (settings_.torque_noise * settings_.torque_noise);
-  information_.noalias() += weight * regressor_.transpose() * regressor_;
-  information_vector_.noalias() += weight * regressor_.transpose() * gravity_error;
+  accumulate(q, gravity_error, information_, information_vector_);
   solve();
   ++samples_;
   return true;
+}
+
+const Eigen::MatrixXd& GravityParameterEstimator::regressorAt(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  if (!regressor_valid_ || q != regressor_q_) {
+    forwardKinematics(model_, data_, q);
+    gravityRegressor(model_, data_, settings_.links, regressor_);
+    regressor_q_ = q;
+    regressor_valid_ = true;
+  }
+  return regressor_;
+}
+
+void GravityParameterEstimator::accumulate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                           const Eigen::Ref<const Eigen::VectorXd>& gravity_error,
+                                           Eigen::MatrixXd& information, Eigen::VectorXd& information_vector) noexcept {
+  const Eigen::MatrixXd& Y = regressorAt(q);
+  const double weight = 1.0 / (settings_.torque_noise * settings_.torque_noise);
+  information.noalias() += weight * Y.transpose() * Y;
+  information_vector.noalias() += weight * Y.transpose() * gravity_error;
+}
+
+bool GravityParameterEstimator::significantAt(const Eigen::Ref<const Eigen::VectorXd>& q, double threshold) noexcept {
+  const Eigen::VectorXd& sigma = gravityErrorDeviation(q);
+  const Eigen::VectorXd& error = gravityError(q);
+  for (Eigen::Index i = 0; i < error.size(); ++i)
+    if (std::abs(error(i)) > threshold * sigma(i)) return true;
+  return false;
 }
 
 Eigen::MatrixXd GravityParameterEstimator::covariance() const {
@@ -144,11 +164,10 @@ const Eigen::VectorXd& GravityParameterEstimator::gravityError(const Eigen::Ref<
 }
 
 const Eigen::VectorXd& GravityParameterEstimator::gravityErrorDeviation(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
-  forwardKinematics(model_, data_, q);
-  gravityRegressor(model_, data_, settings_.links, regressor_);
+  const Eigen::MatrixXd& regressor = regressorAt(q);
   // (Y Σ Yᵀ)_jj = ‖L⁻¹ Y_jᵀ‖² for Λ = L Lᵀ, a row at a time (a vector solve allocates nothing).
   for (Eigen::Index j = 0; j < deviation_.size(); ++j) {
-    unit_ = regressor_.row(j).transpose();
+    unit_ = regressor.row(j).transpose();
     factor_.matrixL().solveInPlace(unit_);
     deviation_(j) = unit_.norm();
   }
@@ -157,9 +176,7 @@ const Eigen::VectorXd& GravityParameterEstimator::gravityErrorDeviation(const Ei
 
 const Eigen::VectorXd& GravityParameterEstimator::gravityErrorOf(const Eigen::Ref<const Eigen::VectorXd>& q,
                                                                 const Eigen::Ref<const Eigen::VectorXd>& parameters) noexcept {
-  forwardKinematics(model_, data_, q);
-  gravityRegressor(model_, data_, settings_.links, regressor_);
-  prediction_.noalias() = regressor_ * parameters;
+  prediction_.noalias() = regressorAt(q) * parameters;
   return prediction_;
 }
 
@@ -176,10 +193,14 @@ PayloadEstimate GravityParameterEstimator::payload(size_t i) const {
   return out;
 }
 
+bool isPayload(double mass_error, const Eigen::Vector3d& moment_error, const GravityParameterSettings& settings) noexcept {
+  return mass_error > 0.0 &&
+         moment_error.norm() <= 2.0 * mass_error * settings.payload_moment_prior / settings.payload_mass_prior;
+}
+
 Inertia identifiedInertia(const Inertia& nominal, double mass_error, const Eigen::Vector3d& moment_error,
                           const GravityParameterSettings& settings, bool payload_link) noexcept {
-  if (payload_link && mass_error > 0.0 &&
-      moment_error.norm() <= 2.0 * mass_error * settings.payload_moment_prior / settings.payload_mass_prior)
+  if (payload_link && isPayload(mass_error, moment_error, settings))
     return nominal + Inertia{mass_error, moment_error / mass_error, Eigen::Matrix3d::Zero()};
   if (!(nominal.mass > 0.0)) return nominal;
   const double mass = std::max(0.5 * nominal.mass, nominal.mass + mass_error);

@@ -615,6 +615,16 @@ void readPhases(const Field& f, const Model& model, Scenario& s) {
   }
 }
 
+// A configuration [rad], nq values within the model's joint limits.
+Eigen::VectorXd readJointPositions(const Field& f, const Model& model) {
+  const Eigen::VectorXd q = f.vector(model.nq(), " rad");
+  for (int i = 0; i < model.nq(); ++i)
+    if (q(i) < model.positionLower()(i) || q(i) > model.positionUpper()(i))
+      f.fail("joint positions within the limits of the model; joint " + std::to_string(i + 1) + " is outside [" +
+             std::to_string(model.positionLower()(i)) + ", " + std::to_string(model.positionUpper()(i)) + "]");
+  return q;
+}
+
 // disturbance: the offset-free MPC's estimate of the torque the model does not explain
 // (estimation/disturbance_estimator.hpp); present and enabled, the runner feeds it to the controller.
 void readDisturbance(const Field& f, const Model& model, Scenario& s) {
@@ -662,13 +672,7 @@ void readDisturbance(const Field& f, const Model& model, Scenario& s) {
     c.expectMap({"poses", "move_time", "settle_time", "average_time", "rest_speed", "maximum_hold"});
     if (d.gravity.links.empty()) c.fail("gravity_links to identify (disturbance.gravity_links is empty)");
     GravityCalibrationSettings& g = s.gravity_calibration;
-    for (const Field& pose : c["poses"].items("a list of poses")) {
-      g.poses.push_back(pose.vector(model.nq(), " rad"));
-      for (int i = 0; i < model.nq(); ++i)
-        if (g.poses.back()(i) < model.positionLower()(i) || g.poses.back()(i) > model.positionUpper()(i))
-          pose.fail("joint positions within the limits of the model; joint " + std::to_string(i + 1) + " is outside [" +
-                    std::to_string(model.positionLower()(i)) + ", " + std::to_string(model.positionUpper()(i)) + "]");
-    }
+    for (const Field& pose : c["poses"].items("a list of poses")) g.poses.push_back(readJointPositions(pose, model));
     if (g.poses.empty()) c["poses"].fail("at least one pose");
     if (c.has("move_time")) g.move_time = c["move_time"].positive(" s");
     if (c.has("settle_time")) g.settle_time = c["settle_time"].nonNegative(" s");
@@ -753,11 +757,7 @@ Scenario convert(const Field& root, const std::string& file) {
   const int n = model.nq();
   s.duration = root["duration"].positive(" s");
   if (s.duration > kMaxDuration) root["duration"].fail("a duration <= " + std::to_string(static_cast<int>(kMaxDuration)) + " s");
-  s.initial_q = root["initial_q"].vector(n, " rad");
-  for (int i = 0; i < n; ++i)
-    if (s.initial_q(i) < model.positionLower()(i) || s.initial_q(i) > model.positionUpper()(i))
-      root["initial_q"].fail("joint positions within the limits of the model; joint " + std::to_string(i + 1) + " is outside [" +
-                             std::to_string(model.positionLower()(i)) + ", " + std::to_string(model.positionUpper()(i)) + "]");
+  s.initial_q = readJointPositions(root["initial_q"], model);
   s.initial_v = root.has("initial_v") ? root["initial_v"].vector(n, " rad/s") : Eigen::VectorXd(Eigen::VectorXd::Zero(n));
   readController(root["controller"], model, s);
   readReference(root["reference"], model, s);

@@ -60,11 +60,7 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     bool calibrated = false;
     if (!p.gravity.links.empty() && !p.gravity.calibration.empty()) {
       GravityParameterEstimator calibration(*model, p.gravity);
-      for (const GravitySample& sample : p.gravity.calibration) {
-        const Eigen::VectorXd sigma = calibration.gravityErrorDeviation(sample.q);
-        const Eigen::VectorXd error = calibration.gravityError(sample.q);
-        calibrated |= (error.cwiseAbs().array() > 3.0 * sigma.array()).any();
-      }
+      for (const GravitySample& sample : p.gravity.calibration) calibrated |= calibration.significantAt(sample.q, 3.0);
       if (calibrated) setIdentifiedInertias(*model, p.gravity, calibration.parameters(), observed);
     }
     observer_ = std::make_unique<MomentumObserver>(observed, observer);

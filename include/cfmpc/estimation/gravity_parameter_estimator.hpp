@@ -94,6 +94,9 @@ class GravityParameterEstimator {
   // where each parameter alone may be known poorly (a link's mass and its neighbour's at the same
   // point are known only together). No allocation.
   const Eigen::VectorXd& gravityErrorDeviation(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  // Whether the gravity error predicted at q is beyond `threshold` times its σ on some joint: what
+  // the samples know is the torque, not each parameter alone. No allocation.
+  bool significantAt(const Eigen::Ref<const Eigen::VectorXd>& q, double threshold) noexcept;
   // The same for other parameters (p = 4 links): Y(q) φ. No allocation.
   const Eigen::VectorXd& gravityErrorOf(const Eigen::Ref<const Eigen::VectorXd>& q,
                                         const Eigen::Ref<const Eigen::VectorXd>& parameters) noexcept;
@@ -106,11 +109,18 @@ class GravityParameterEstimator {
 
  private:
   void solve();
+  // Y(q), computed once per configuration: the predictions, their σ and a sample at one q share it.
+  const Eigen::MatrixXd& regressorAt(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+  // Λ += Yᵀ Y / σ², η += Yᵀ e / σ² for the sample (q, e).
+  void accumulate(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& gravity_error,
+                  Eigen::MatrixXd& information, Eigen::VectorXd& information_vector) noexcept;
 
   Model model_;
   GravityParameterSettings settings_;
   Data data_;
-  Eigen::MatrixXd regressor_;         // nv x p, Y(q) of the last sample or prediction
+  Eigen::MatrixXd regressor_;         // nv x p, Y(q) at regressor_q_
+  Eigen::VectorXd regressor_q_;       // nq, the configuration regressor_ is of
+  bool regressor_valid_ = false;
   Eigen::MatrixXd prior_information_;  // p x p, Λ₀ = Σ₀⁻¹ and the calibration's information
   Eigen::VectorXd prior_information_vector_;  // p, η₀: the calibration's (0 without)
   Eigen::MatrixXd information_;        // p x p, Λ
@@ -124,10 +134,14 @@ class GravityParameterEstimator {
   int samples_ = 0;
 };
 
+// Whether identified errors (Δm, Δh) on the payload link are a payload: a positive mass whose center
+// Δh/Δm lies within twice the prior's reach (payload_moment_prior / payload_mass_prior) of the
+// link's origin. A mass near zero would put its point metres away, and its inertia with it.
+bool isPayload(double mass_error, const Eigen::Vector3d& moment_error, const GravityParameterSettings& settings) noexcept;
+
 // Link `link`'s inertia with identified errors (Δm, Δh) of its mass and first moment, for a model
-// that is to weigh what the samples say: as a payload, a point mass Δm at Δh/Δm added to the nominal
-// body, where Δm > 0 and that point lies within twice the prior's reach (payload_moment_prior /
-// payload_mass_prior) of the link's origin; else the body's own mass and center moved, m' = m + Δm
+// that is to weigh what the samples say: on the payload link where isPayload, a point mass Δm at
+// Δh/Δm added to the nominal body; else the body's own mass and center moved, m' = m + Δm
 // and c' = (m c + Δh)/m', its rotational inertia scaled by m'/m (the mass scales, the shape stays).
 // m' is held at no less than half of m: a fit that halves a link is no mass error. Gravity, linear in
 // (m, m c), is then exactly the identified; the inertia is the one guess gravity cannot check.
