@@ -5,6 +5,9 @@
 //   BM_ContactParticleFilterUpdate/contacts:2  the same plus 10 N on link 3 (the hybrid scenario's
 //                                              pair), plus noise;
 //   BM_MomentumObserverUpdate                  MomentumObserver::update on a sampled trajectory.
+//   BM_DisturbanceEstimatorUpdate              the offset-free MPC's estimate as the shipped files run it
+//                                              (links 2-7, a payload on 7), learning on a slow
+//                                              trajectory, with a 1 kg error in the readings.
 // The noise is σ = 0.05 N m per joint (a fixed sequence of 4096 draws, cycled), the filter's
 // residual_noise the same, its other settings the defaults (μ = 0.3: 4 columns per contact). Before
 // timing it is warmed up for 400 runs, and the benchmark is skipped with an error if it then tracks
@@ -26,7 +29,9 @@
 #include <vector>
 
 #include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/estimation/contact_particle_filter.hpp"
+#include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "model_path.hpp"
@@ -148,12 +153,51 @@ void BM_MomentumObserverUpdate(benchmark::State& state) {
   perCallCounters(state, call_us);
 }
 
+void BM_DisturbanceEstimatorUpdate(benchmark::State& state) {
+  const cfmpc::Model& m = model();
+  cfmpc::DisturbanceEstimatorSettings settings;
+  settings.gravity.links = {2, 3, 4, 5, 6, 7};
+  settings.gravity.payload_link = 7;
+  settings.learn_in_contact = true;
+  cfmpc::DisturbanceEstimator estimator(m, settings);
+  cfmpc::Model heavier = m.withLinkInertia(7, m.link(7).inertia + cfmpc::Inertia{1.0, Eigen::Vector3d(0, 0, 0.128), Eigen::Matrix3d::Zero()});
+  cfmpc::Data data(heavier);
+  const int samples = 2048;
+  Eigen::MatrixXd qs(7, samples), vs(7, samples), taus(7, samples);
+  for (int k = 0; k < samples; ++k) {
+    const double t = 1e-3 * k;
+    for (int i = 0; i < 7; ++i) {
+      qs(i, k) = 0.3 + 0.05 * std::sin(t + i);  // 0.05 rad/s at most: below the learning speed
+      vs(i, k) = 0.05 * std::cos(t + i);
+    }
+    taus.col(k) = cfmpc::gravityTorque(heavier, data, qs.col(k));
+  }
+  estimator.reset(qs.col(0), vs.col(0), 0.0);
+  std::vector<double> call_us;
+  call_us.reserve(static_cast<size_t>(state.max_iterations));
+  int k = 1;
+  double t = 0.0;
+  for (auto _ : state) {
+    if (k == samples) k = 1;  // the trajectory again, the estimate carried on
+    t += 1e-3;
+    const auto start = std::chrono::steady_clock::now();
+    const Eigen::VectorXd& d = estimator.update(t, qs.col(k), vs.col(k), taus.col(k), {});
+    const auto stop = std::chrono::steady_clock::now();
+    call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    benchmark::DoNotOptimize(d.data());
+    benchmark::ClobberMemory();
+    ++k;
+  }
+  perCallCounters(state, call_us);
+}
+
 using cfmpc::bench::contactCounts;
 using cfmpc::bench::statistics;
 
 BENCHMARK_CAPTURE(BM_ContactParticleFilterUpdate, refined, true)->Apply(contactCounts);
 BENCHMARK_CAPTURE(BM_ContactParticleFilterUpdate, best_particle, false)->Apply(contactCounts);
 BENCHMARK(BM_MomentumObserverUpdate)->Apply(statistics);
+BENCHMARK(BM_DisturbanceEstimatorUpdate)->Iterations(20000)->Apply(statistics);
 
 }  // namespace
 
