@@ -8,6 +8,11 @@
 //                                        and a known joint torque d̂ in every node (the recorded inputs
 //                                        are the nominal loop's, so its commands are not checked
 //                                        against them, only their status);
+//   BM_MpcUpdateOneSided/contacts:0..2   BM_MpcUpdate with one-sided springs (1 N smoothing), normal-only;
+//   BM_MpcUpdateFriction/contacts:0..2   the same with the friction model (μ₀ = 0.5, README's): the
+//                                        recorded contacts at rest are stuck springs, the friction form
+//                                        of spring_contact.hpp; against BM_MpcUpdateOneSided, a stuck
+//                                        contact's extra cost (commands not checked, only their status);
 //   BM_MpcUpdateScenario/obstacle|hybrid every update of the scenario's closed loop, its own settings.
 // Counters: per-call median and worst wall time [µs], the rate 1e3 / median [kHz], mean solver
 // iterations and active contacts per update, the fraction of updates that converged.
@@ -78,9 +83,15 @@ double median(std::vector<double>& v) {
 // start, primes a fresh controller untimed; after the last update a fresh controller starts over.
 // In a scenario the controller may reject some noisy feedback and still solve (FeedbackRejected),
 // and its contact count varies, so the median per count is reported too.
-void replay(benchmark::State& state, const Recording& recording, bool scenario, bool offset_free = false) {
+enum class Variant { AsRecorded, OffsetFree, OneSided, Friction };
+
+void replay(benchmark::State& state, const Recording& recording, bool scenario, Variant variant = Variant::AsRecorded) {
   const auto& updates = recording.updates;
   if (updates.size() < 2) die("a recording needs at least two updates");
+  const bool offset_free = variant == Variant::OffsetFree, checked = variant == Variant::AsRecorded;
+  cfmpc::ControllerSettings settings = recording.settings;
+  if (variant == Variant::OneSided || variant == Variant::Friction) settings.contact_model.smoothing_force = 1.0;
+  if (variant == Variant::Friction) settings.contact_model.friction_coefficient = 0.5;
   // The offset-free MPC's inputs: what 10 % heavier links miss at a pose of the protocol, as a known
   // torque, and a kilogram 5 cm out of the flange in the model.
   const Eigen::VectorXd disturbance = (Eigen::VectorXd(7) << 0.0, -2.4, 0.4, 2.1, -0.05, 0.57, -0.03).finished();
@@ -89,13 +100,13 @@ void replay(benchmark::State& state, const Recording& recording, bool scenario, 
                        : controller.update(in.time, in.state, in.feedback);
   };
   const auto fresh = [&] {
-    auto controller = std::make_unique<cfmpc::Controller>(recording.model, recording.settings, recording.references);
+    auto controller = std::make_unique<cfmpc::Controller>(recording.model, settings, recording.references);
     if (offset_free) {
       const cfmpc::Inertia& nominal = recording.model->link(7).inertia;
       controller->setLinkInertia(7, nominal + cfmpc::Inertia{1.0, Eigen::Vector3d(0.0, 0.0, 0.128), Eigen::Matrix3d::Zero()});
     }
     const cfmpc::Command& first = update(*controller, updates[0]);
-    if (!offset_free) checkReplay(first, updates[0], 0, scenario);
+    if (checked) checkReplay(first, updates[0], 0, scenario);
     return controller;
   };
   auto controller = fresh();
@@ -118,8 +129,8 @@ void replay(benchmark::State& state, const Recording& recording, bool scenario, 
     const cfmpc::Command& command = update(*controller, in);
     const auto stop = std::chrono::steady_clock::now();
     call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
-    if (!offset_free) checkReplay(command, in, k, scenario);
-    else if (command.status != cfmpc::ControllerStatus::Ok) die("update " + std::to_string(k) + ": not Ok with d-hat");
+    if (checked) checkReplay(command, in, k, scenario);
+    else if (command.status != cfmpc::ControllerStatus::Ok) die("update " + std::to_string(k) + ": not Ok");
     call_contacts.push_back(command.active_contacts);
     iterations += command.iterations;
     converged += command.solver_status == cfmpc::SolverStatus::Converged ? 1.0 : 0.0;
@@ -159,12 +170,22 @@ using cfmpc::bench::contactCounts;
 using cfmpc::bench::statistics;
 
 void BM_MpcUpdateOffsetFree(benchmark::State& state) {
-  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false, true);
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false, Variant::OffsetFree);
+}
+
+void BM_MpcUpdateOneSided(benchmark::State& state) {
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false, Variant::OneSided);
+}
+
+void BM_MpcUpdateFriction(benchmark::State& state) {
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false, Variant::Friction);
 }
 
 BENCHMARK(BM_MpcUpdate)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateConverged)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateOffsetFree)->Apply(contactCounts);
+BENCHMARK(BM_MpcUpdateOneSided)->Apply(contactCounts);
+BENCHMARK(BM_MpcUpdateFriction)->Apply(contactCounts);
 
 // The scenario's closed loop (cfmpc_scenario's, on the scenario's plant), recorded once: every
 // update's time, measured state and feedback, and its command.

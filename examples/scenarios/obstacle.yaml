@@ -28,7 +28,9 @@ controller:
   # (force against the point's displacement, prior k_env worth 5 N), from k_env up to the stiffest a
   # 25 ms node carries on the contact's effective mass, m_eff (1.3/Δt)². Without it the box at
   # 1e5 N/m and above rings or bounces (README.md, "Rigid obstacles"); the paper's model is
-  # contact_model: {} (all off).
+  # contact_model: {} (all off). A box that grips the link (MuJoCo's own rigid contact with friction)
+  # needs the friction model as well, `friction_coefficient: 0.5` here; it is off because it makes the
+  # proprioceptive feedback's obstacle worse (README.md, "Friction at the contact").
   contact_model: {smoothing_force: 1.0, persistence: 0.3, estimate_stiffness: true, prior_force: 5.0,
                   maximum_step_frequency: 1.3}
   update_mode: lock_step

@@ -13,8 +13,6 @@ namespace cfmpc {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-// A point this far inside another shape of the link [m] is not on the link's surface.
-constexpr double kInsideTolerance = 1e-9;
 
 // A uniformly drawn surface point of `shape` (its parent frame).
 SurfacePoint drawSurfacePoint(const CollisionShape& shape, std::mt19937_64& random) {
@@ -86,7 +84,7 @@ LinkSurface::LinkSurface(std::vector<CollisionShape> shapes, int samples, std::u
     const SurfacePoint candidate = drawSurfacePoint(shapes_[s], random);
     bool exposed = true;
     for (size_t o = 0; o < shapes_.size() && exposed; ++o)
-      if (o != s && shapes_[o].signedDistance(candidate.point) < -kInsideTolerance) exposed = false;
+      if (o != s && shapes_[o].signedDistance(candidate.point) < -kUnionInsideTolerance) exposed = false;
     if (exposed) samples_.push_back(candidate);
   }
   if (samples_.empty())
@@ -94,25 +92,7 @@ LinkSurface::LinkSurface(std::vector<CollisionShape> shapes, int samples, std::u
 }
 
 SurfacePoint LinkSurface::project(const Eigen::Vector3d& point) const {
-  SurfacePoint best, best_any;
-  double best_distance = std::numeric_limits<double>::infinity(), best_any_distance = best_distance;
-  for (size_t s = 0; s < shapes_.size(); ++s) {
-    const SurfacePoint candidate = shapes_[s].nearestSurfacePoint(point).surface;
-    const double distance = (candidate.point - point).squaredNorm();
-    if (distance < best_any_distance) {
-      best_any_distance = distance;
-      best_any = candidate;
-    }
-    if (distance >= best_distance) continue;
-    bool exposed = true;
-    for (size_t o = 0; o < shapes_.size() && exposed; ++o)
-      if (o != s && shapes_[o].signedDistance(candidate.point) < -kInsideTolerance) exposed = false;
-    if (exposed) {
-      best_distance = distance;
-      best = candidate;
-    }
-  }
-  return std::isfinite(best_distance) ? best : best_any;
+  return nearestUnionSurfacePoint(shapes_, point);
 }
 
 }  // namespace cfmpc

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cfmpc {
 namespace {
@@ -139,6 +140,28 @@ double CollisionShape::boundingRadius() const {
     case ShapeType::Box: return (0.5 * size).norm();
   }
   return 0.0;
+}
+
+SurfacePoint nearestUnionSurfacePoint(const std::vector<CollisionShape>& shapes, const Eigen::Vector3d& point_in_parent) {
+  SurfacePoint best, best_any;
+  double best_distance = std::numeric_limits<double>::infinity(), best_any_distance = best_distance;
+  for (size_t s = 0; s < shapes.size(); ++s) {
+    const SurfacePoint candidate = shapes[s].nearestSurfacePoint(point_in_parent).surface;
+    const double distance = (candidate.point - point_in_parent).squaredNorm();
+    if (distance < best_any_distance) {
+      best_any_distance = distance;
+      best_any = candidate;
+    }
+    if (distance >= best_distance) continue;
+    bool exposed = true;
+    for (size_t o = 0; o < shapes.size() && exposed; ++o)
+      if (o != s && shapes[o].signedDistance(candidate.point) < -kUnionInsideTolerance) exposed = false;
+    if (exposed) {
+      best_distance = distance;
+      best = candidate;
+    }
+  }
+  return std::isfinite(best_distance) ? best : best_any;
 }
 
 }  // namespace cfmpc

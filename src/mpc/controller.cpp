@@ -78,6 +78,22 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerSetti
   if (!(cm.maximum_step_frequency > 0.0) || !std::isfinite(cm.maximum_step_frequency))
     throw std::invalid_argument("Controller: contact_model.maximum_step_frequency must be finite and > 0, got " +
                                 std::to_string(cm.maximum_step_frequency));
+  if (!(cm.friction_coefficient >= 0.0) || !std::isfinite(cm.friction_coefficient))
+    throw std::invalid_argument("Controller: contact_model.friction_coefficient must be finite and >= 0 (0: normal-only springs), got " +
+                                std::to_string(cm.friction_coefficient));
+  if (cm.friction_coefficient > 0.0 && cm.smoothing_force == 0.0)
+    throw std::invalid_argument("Controller: contact_model.friction_coefficient = " + std::to_string(cm.friction_coefficient) +
+                                " needs one-sided springs (contact_model.smoothing_force > 0): the friction cone μ λ_n needs a "
+                                "normal force that stays positive");
+  if (!(cm.tangential_stiffness_ratio > 0.0) || !std::isfinite(cm.tangential_stiffness_ratio))
+    throw std::invalid_argument("Controller: contact_model.tangential_stiffness_ratio must be finite and > 0, got " +
+                                std::to_string(cm.tangential_stiffness_ratio));
+  if (!(cm.sliding_speed >= 0.0) || !std::isfinite(cm.sliding_speed))
+    throw std::invalid_argument("Controller: contact_model.sliding_speed must be finite and >= 0 m/s, got " +
+                                std::to_string(cm.sliding_speed));
+  if (!(cm.maximum_stick_ratio > 0.0 && cm.maximum_stick_ratio < 1.0))
+    throw std::invalid_argument("Controller: contact_model.maximum_stick_ratio must be in (0, 1), got " +
+                                std::to_string(cm.maximum_stick_ratio));
   ocp_ = std::make_unique<ContactOcp>(model_, settings_.ocp);
   solver_ = std::make_unique<BoxFddp>(ocp_->problem(), settings_.solver);
   xs_guess_.assign(static_cast<size_t>(ocp_->horizon()) + 1, Eigen::VectorXd::Zero(model_->nq() + model_->nv()));
@@ -147,7 +163,7 @@ double Controller::effectiveMass(int link, const Eigen::Vector3d& point_in_link,
   return 1.0 / joint_normal_.squaredNorm();
 }
 
-double Controller::springStiffness(const ContactFeedback& feedback, bool running) {
+double Controller::springStiffness(const ContactFeedback& feedback, const Eigen::Vector3d& normal, bool running) {
   const double k_env = settings_.environment_stiffness;
   const ContactModelSettings& cm = settings_.contact_model;
   if (!cm.estimate_stiffness) return k_env;
@@ -156,7 +172,7 @@ double Controller::springStiffness(const ContactFeedback& feedback, bool running
   if (!running) {
     // The episode's first sample says where the point was, and that it felt nothing, at the last
     // update: an impact, whose force appears at once, is known as stiff from its first report on.
-    e.restart(placement.inverse().act(feedback.point), feedback.force.normalized());
+    e.restart(placement.inverse().act(feedback.point), normal);
     forwardKinematics(*model_, previous_data_, previous_q_);
     e.add(pointPosition(previous_data_, feedback.link, e.anchor()), Eigen::Vector3d::Zero());
   }
@@ -166,7 +182,50 @@ double Controller::springStiffness(const ContactFeedback& feedback, bool running
   return e.stiffness(k_env, cm.prior_force, k_env, highest);
 }
 
-void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback) {
+// Friction's 60° (ContactModelSettings::friction_coefficient): cos 60°.
+constexpr double kMinimumNormalShare = 0.5;
+// The surface normal at r̃ is that of a smooth patch only if it holds around r̃: at probes this far
+// [m] along the surface it turns by less than 30° (cos 30°). At an edge of the link's shapes (a
+// flange's rim) the nearest face flips with the estimate's millimetres of noise, and the force says
+// more about the normal than the geometry does.
+constexpr double kEdgeProbeDistance = 0.005;
+constexpr double kMinimumSmoothNormalShare = 0.866;
+
+Eigen::Vector3d Controller::contactNormal(const ContactFeedback& feedback) const {
+  const Eigen::Vector3d along_force = feedback.force.normalized();
+  const std::vector<CollisionShape>& shapes = model_->link(feedback.link).collision_shapes;
+  if (shapes.empty()) return along_force;
+  const Transform& placement = data_.link_placement[static_cast<size_t>(feedback.link)];
+  const SurfacePoint surface = nearestUnionSurfacePoint(shapes, placement.inverse().act(feedback.point));
+  const Eigen::Vector3d tangent = surface.outward_normal.unitOrthogonal();
+  const Eigen::Vector3d bitangent = surface.outward_normal.cross(tangent);
+  const Eigen::Vector3d probes[] = {tangent, -tangent, bitangent, -bitangent};
+  for (const Eigen::Vector3d& probe : probes) {
+    const SurfacePoint near = nearestUnionSurfacePoint(shapes, surface.point + kEdgeProbeDistance * probe);
+    if (near.outward_normal.dot(surface.outward_normal) < kMinimumSmoothNormalShare) return along_force;
+  }
+  const Eigen::Vector3d inward = -(placement.rotation * surface.outward_normal);
+  return inward.dot(along_force) >= kMinimumNormalShare ? inward : along_force;
+}
+
+SpringContact Controller::buildSpring(const ContactFeedback& measured, bool running,
+                                        const Eigen::Ref<const Eigen::VectorXd>& velocity) {
+  const ContactModelSettings& cm = settings_.contact_model;
+  const Transform& placement = data_.link_placement[static_cast<size_t>(measured.link)];
+  if (cm.friction_coefficient == 0.0)
+    return SpringContact::fromFeedback(measured, placement, springStiffness(measured, measured.force.normalized(), running),
+                                       cm.smoothing_force);
+  const Eigen::Vector3d normal = contactNormal(measured);
+  const double k = springStiffness(measured, normal, running);
+  pointJacobian(data_, measured.link, placement.inverse().act(measured.point), point_jacobian_);
+  const Eigen::Vector3d point_velocity = point_jacobian_ * velocity;
+  if ((point_velocity - normal.dot(point_velocity) * normal).norm() > cm.sliding_speed)
+    return SpringContact::sliding(measured, placement, normal, k, cm.smoothing_force);
+  return SpringContact::withFriction(measured, placement, normal, k, cm.smoothing_force, cm.tangential_stiffness_ratio * k,
+                                     cm.friction_coefficient, cm.maximum_stick_ratio);
+}
+
+void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback, const Eigen::Ref<const Eigen::VectorXd>& velocity) {
   ContactSet& set = ocp_->contacts();
   const int n = model_->nq();
   std::fill(command_.feedback_status.begin(), command_.feedback_status.end(), ContactFeedbackStatus::Accepted);
@@ -196,8 +255,7 @@ void Controller::ingestFeedback(double t, Span<ContactFeedback> feedback) {
       if (settings_.use_contact_feedback) {
         const bool running = set.isActive(f.link);
         const ContactFeedback measured = filtered(t, f);
-        set.set(SpringContact::fromFeedback(measured, data_.link_placement[link], springStiffness(measured, running),
-                                            settings_.contact_model.smoothing_force));
+        set.set(buildSpring(measured, running, velocity));
         felt_at_[link] = t;
       }
     } else if (status == ContactFeedbackStatus::BelowForceThreshold) {
@@ -293,7 +351,7 @@ const Command& Controller::solve(double t, const Eigen::Ref<const Eigen::VectorX
   has_accepted_state_ = true;
   last_accepted_q_ = measured_state.head(nq);
   forwardKinematics(*model_, data_, measured_state.head(nq));
-  ingestFeedback(t, feedback);
+  ingestFeedback(t, feedback, measured_state.tail(model_->nv()));
   if (!setReferences(t)) return finish(ControllerStatus::InvalidReference);
 
   ocp_->problem().setInitialState(measured_state);

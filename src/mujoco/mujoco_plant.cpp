@@ -456,6 +456,9 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
   const int n = model.nq();
   const MujocoPlantSettings& c = s.settings;
   c.plant.validate(model, "MujocoPlantSettings.plant");
+  if (c.noslip_iterations < 0)
+    throw std::invalid_argument("MujocoPlantSettings: noslip_iterations = " + std::to_string(c.noslip_iterations) +
+                                ", expected >= 0");
   if (!(c.impedance >= MujocoPlantSettings::kMinimumImpedance && c.impedance <= MujocoPlantSettings::kMaximumImpedance))
     throw std::invalid_argument("MujocoPlantSettings: impedance = " + number(c.impedance) + ", expected in [" +
                                 number(MujocoPlantSettings::kMinimumImpedance) + ", " +
@@ -534,6 +537,7 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
   m->opt.timestep = c.plant.subStep();
   m->opt.cone = mjCONE_ELLIPTIC;
   m->opt.integrator = mjINT_EULER;
+  m->opt.noslip_iterations = c.noslip_iterations;
   for (int i = 0; i < 3; ++i) m->opt.gravity[i] = model.gravity()(i);
   m->vis.global.offwidth = std::max(m->vis.global.offwidth, 1920);
   m->vis.global.offheight = std::max(m->vis.global.offheight, 1080);

@@ -30,8 +30,12 @@ void NodeStateEvaluator::differentiate(const Model& model) {
   for (size_t i = 0; i < num_contacts_; ++i) {
     ContactState& s = contacts_[i];
     pointJacobian(kinematics, s.contact->link, s.contact->point_in_link, s.jacobian);
-    s.force_dq.noalias() = -s.contact->stiffness * s.jacobian;
-    if (s.contact->oneSided()) s.force_dq *= s.contact->forceSlope(s.point_world);
+    if (s.contact->frictional() || s.contact->slides) {
+      s.force_dq.noalias() = s.contact->forceGradient(s.point_world) * s.jacobian;
+    } else {
+      s.force_dq.noalias() = -s.contact->stiffness * s.jacobian;
+      if (s.contact->oneSided()) s.force_dq *= s.contact->forceSlope(s.point_world);
+    }
   }
   if (with_gravity_) gravityTorqueDerivativesFromKinematics(model, kinematics);
   gravity_dq_valid_ = with_gravity_;

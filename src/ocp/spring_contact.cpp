@@ -2,6 +2,8 @@
 
 #include "cfmpc/ocp/spring_contact.hpp"
 
+#include <algorithm>
+
 namespace cfmpc {
 
 Eigen::Matrix3d frameWithZAxis(const Eigen::Vector3d& z) {
@@ -32,6 +34,71 @@ SpringContact SpringContact::fromFeedback(const ContactFeedback& feedback, const
   }
   c.environment_point = feedback.point + normal * depth;
   return c;
+}
+
+
+SpringContact SpringContact::withFriction(const ContactFeedback& feedback, const Transform& link_placement,
+                                          const Eigen::Vector3d& normal, double environment_stiffness,
+                                          double smoothing_force, double tangential_stiffness,
+                                          double friction_coefficient, double maximum_stick_ratio) {
+  SpringContact c;
+  c.link = feedback.link;
+  c.point_in_link = link_placement.inverse().act(feedback.point);
+  c.frame_rotation = frameWithZAxis(normal);
+  c.environment_stiffness = environment_stiffness;
+  c.stiffness = c.frame_rotation * Eigen::Vector3d(tangential_stiffness, tangential_stiffness, environment_stiffness).asDiagonal() *
+                c.frame_rotation.transpose();
+  c.smoothing_depth = smoothing_force / environment_stiffness;
+  c.tangential_stiffness = tangential_stiffness;
+  const double normal_force = normal.dot(feedback.force);  // λ̃_n > 0 (the caller's condition)
+  const Eigen::Vector3d tangential_force = feedback.force - normal_force * normal;
+  const double tangential = tangential_force.norm();
+  c.friction_coefficient = std::max(friction_coefficient, tangential / (maximum_stick_ratio * normal_force));
+  const double ratio = tangential / (c.friction_coefficient * normal_force);  // ≤ ρ_max < 1
+  const double depth = normal_force / environment_stiffness;
+  const Eigen::Vector3d stuck_force = tangential_force / std::sqrt(1.0 - ratio * ratio);
+  c.environment_point = feedback.point + normal * (depth - c.smoothing_depth * c.smoothing_depth / (4.0 * depth)) +
+                        stuck_force / tangential_stiffness;
+  return c;
+}
+
+SpringContact SpringContact::sliding(const ContactFeedback& feedback, const Transform& link_placement,
+                                     const Eigen::Vector3d& normal, double environment_stiffness, double smoothing_force) {
+  SpringContact c;
+  c.link = feedback.link;
+  c.point_in_link = link_placement.inverse().act(feedback.point);
+  c.frame_rotation = frameWithZAxis(normal);
+  c.environment_stiffness = environment_stiffness;
+  c.stiffness = environment_stiffness * normal * normal.transpose();
+  c.smoothing_depth = smoothing_force / environment_stiffness;
+  const double normal_force = normal.dot(feedback.force);
+  c.slides = true;
+  c.sliding_friction = (feedback.force - normal_force * normal) / normal_force;
+  const double depth = normal_force / environment_stiffness;
+  c.environment_point = feedback.point + normal * (depth - c.smoothing_depth * c.smoothing_depth / (4.0 * depth));
+  return c;
+}
+
+Eigen::Vector3d SpringContact::frictionalForce(const Eigen::Vector3d& contact_point_world, Eigen::Matrix3d* gradient) const {
+  const Eigen::Vector3d n = normal();
+  const Eigen::Vector3d offset = environment_point - contact_point_world;
+  const double d = n.dot(offset);
+  const double root = std::hypot(d, smoothing_depth);
+  const double normal_force = environment_stiffness * 0.5 * (d + root);  // λ_n = k_n φ(δ) > 0
+  const Eigen::Vector3d stuck = tangential_stiffness * (offset - d * n);  // f_s
+  const double cone = friction_coefficient * normal_force;               // c
+  const double stuck_squared = stuck.squaredNorm();                     // ρ²
+  const double D = std::sqrt(cone * cone + stuck_squared);
+  const double share = cone / D;
+  if (gradient) {
+    const double slope = environment_stiffness * 0.5 * (1.0 + d / root);  // k_n φ'(δ)
+    const Eigen::Matrix3d tangent_projector = Eigen::Matrix3d::Identity() - n * n.transpose();
+    const double D3 = D * D * D;
+    *gradient = -slope * n * n.transpose() - (share * tangential_stiffness) * tangent_projector +
+                stuck * ((cone * tangential_stiffness / D3) * stuck - (stuck_squared * friction_coefficient * slope / D3) * n)
+                            .transpose();
+  }
+  return normal_force * n + share * stuck;
 }
 
 }  // namespace cfmpc

@@ -320,7 +320,7 @@ MotionWeights readWeights(const Field& f) {
 // `stiffness: mujoco_default` is MuJoCo's own rigid contact (ContactMaterial::engine_default); a
 // material that names no friction_coefficient is frictionless on every engine.
 ContactMaterial readMaterial(const Field& f) {
-  f.expectMap({"stiffness", "damping", "friction_coefficient", "friction_regularization_velocity"});
+  f.expectMap({"stiffness", "damping", "friction_coefficient"});
   ContactMaterial m;
   const Field stiffness = f["stiffness"];
   if (stiffness.text("a finite number > 0 N/m, or mujoco_default") == "mujoco_default") {
@@ -331,8 +331,6 @@ ContactMaterial readMaterial(const Field& f) {
   }
   if (f.has("damping")) m.damping = f["damping"].nonNegative(" N s/m");
   if (f.has("friction_coefficient")) m.friction_coefficient = f["friction_coefficient"].nonNegative("");
-  if (f.has("friction_regularization_velocity"))
-    m.friction_regularization_velocity = f["friction_regularization_velocity"].positive(" m/s");
   return m;
 }
 
@@ -416,7 +414,8 @@ void readController(const Field& f, const Model& model, Scenario& s) {
     c.force_direction_time_constant = f["force_direction_time_constant"].nonNegative(" s");
   if (f.has("contact_model")) {
     const Field m = f["contact_model"];
-    m.expectMap({"smoothing_force", "persistence", "estimate_stiffness", "prior_force", "maximum_step_frequency"});
+    m.expectMap({"smoothing_force", "persistence", "estimate_stiffness", "prior_force", "maximum_step_frequency",
+                 "friction_coefficient", "tangential_stiffness_ratio", "maximum_stick_ratio", "sliding_speed"});
     ContactModelSettings& cm = c.contact_model;
     if (m.has("smoothing_force")) cm.smoothing_force = m["smoothing_force"].nonNegative(" N");
     if (m.has("persistence")) {
@@ -427,6 +426,17 @@ void readController(const Field& f, const Model& model, Scenario& s) {
     if (m.has("estimate_stiffness")) cm.estimate_stiffness = m["estimate_stiffness"].boolean();
     if (m.has("prior_force")) cm.prior_force = m["prior_force"].positive(" N");
     if (m.has("maximum_step_frequency")) cm.maximum_step_frequency = m["maximum_step_frequency"].positive("");
+    if (m.has("friction_coefficient")) {
+      cm.friction_coefficient = m["friction_coefficient"].nonNegative("");
+      if (cm.friction_coefficient > 0.0 && cm.smoothing_force == 0.0)
+        m["friction_coefficient"].fail("0 unless contact_model.smoothing_force > 0 (a friction cone needs a one-sided spring)");
+    }
+    if (m.has("tangential_stiffness_ratio")) cm.tangential_stiffness_ratio = m["tangential_stiffness_ratio"].positive("");
+    if (m.has("sliding_speed")) cm.sliding_speed = m["sliding_speed"].nonNegative(" m/s");
+    if (m.has("maximum_stick_ratio")) {
+      cm.maximum_stick_ratio = m["maximum_stick_ratio"].positive("");
+      if (cm.maximum_stick_ratio >= 1.0) m["maximum_stick_ratio"].fail("a fraction in (0, 1)");
+    }
   }
   if (f.has("feedback_policy")) s.feedback_policy = f["feedback_policy"].boolean();
   if (f.has("warm_start"))
@@ -728,7 +738,8 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
   }
   if (p.has("mujoco")) {
     const Field m = p["mujoco"];
-    m.expectMap({"impedance"});
+    m.expectMap({"impedance", "noslip_iterations"});
+    if (m.has("noslip_iterations")) s.mujoco_noslip_iterations = m["noslip_iterations"].integerIn(0, 1000);
     if (m.has("impedance")) {
       const double lowest = MujocoPlantSettings::kMinimumImpedance, highest = MujocoPlantSettings::kMaximumImpedance;
       const std::string expected = "a number in [" + shortNumber(lowest) + ", " + shortNumber(highest) + "]";

@@ -35,6 +35,7 @@ std::unique_ptr<Plant> makePlant(const Scenario& scenario, const Model& model) {
     MujocoPlantSettings settings;
     settings.plant = scenario.plant;
     settings.impedance = scenario.mujoco_impedance;
+    settings.noslip_iterations = scenario.mujoco_noslip_iterations;
     return std::make_unique<MujocoPlant>(model, scenario.model_path, Environment(scenario.obstacles), std::move(hands),
                                          settings);
 #else

@@ -16,15 +16,6 @@ void ContactMaterial::validate(const std::string& where) const {
   if (!(std::isfinite(damping) && damping >= 0.0)) fail("damping", damping, "finite and >= 0 N s/m");
   if (!(std::isfinite(friction_coefficient) && friction_coefficient >= 0.0))
     fail("friction_coefficient", friction_coefficient, "finite and >= 0");
-  if (!(std::isfinite(friction_regularization_velocity) && friction_regularization_velocity > 0.0))
-    fail("friction_regularization_velocity", friction_regularization_velocity, "finite and > 0 m/s");
-}
-
-Eigen::Vector3d frictionContactForce(const ContactMaterial& material, double normal_force,
-                                     const Eigen::Vector3d& tangential_velocity, double regularization_velocity) {
-  if (material.friction_coefficient == 0.0 || normal_force == 0.0) return Eigen::Vector3d::Zero();
-  const double speed2 = tangential_velocity.squaredNorm() + regularization_velocity * regularization_velocity;
-  return (-material.friction_coefficient * normal_force / std::sqrt(speed2)) * tangential_velocity;
 }
 
 }  // namespace cfmpc

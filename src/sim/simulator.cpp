@@ -40,7 +40,7 @@ Simulator::Simulator(const Model& model, Environment environment, std::vector<Hu
       plant_(model, settings.plant, settings.joint_stops),
       environment_(std::move(environment)),
       hands_(std::move(hands)),
-      contacts_(model),
+      contacts_(model, environment_.size() + static_cast<int>(hands_.size())),
       channel_(model, settings.plant.channelSettings()) {
   if (!(std::isfinite(settings_.smallest_effective_mass) && settings_.smallest_effective_mass > 0.0))
     throw std::invalid_argument("SimulatorSettings: smallest_effective_mass = " +
@@ -66,6 +66,7 @@ void Simulator::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::R
   plant_.reset(q, v, time);
   for (HumanHand& hand : hands_) hand.clearAnchor();
   anchorHands(time, plant_.data());
+  contacts_.clearStickPoints();
   contacts_.evaluate(plant_.model(), plant_.data(), environment_, hands_, time, plant_.subStep());
   contacts_fresh_ = true;
   contacts_time_ = time;

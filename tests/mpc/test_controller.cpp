@@ -290,6 +290,67 @@ TEST(Controller, RejectsBadContactModelSettings) {
   rejected([](ContactModelSettings& c) { c.persistence = 0.2; }, "one-sided");  // a two-sided spring cannot persist
   rejected([](ContactModelSettings& c) { c.prior_force = 0.0; }, "prior_force");
   rejected([](ContactModelSettings& c) { c.maximum_step_frequency = -2.0; }, "maximum_step_frequency");
+  rejected([](ContactModelSettings& c) { c.friction_coefficient = -0.5; }, "friction_coefficient");
+  rejected([](ContactModelSettings& c) { c.friction_coefficient = 0.5; }, "one-sided");  // a cone needs λ_n > 0
+  rejected([](ContactModelSettings& c) { c.tangential_stiffness_ratio = 0.0; }, "tangential_stiffness_ratio");
+  rejected([](ContactModelSettings& c) { c.maximum_stick_ratio = 1.0; }, "maximum_stick_ratio");
+  rejected([](ContactModelSettings& c) { c.sliding_speed = std::nan(""); }, "sliding_speed");
+}
+
+// Friction at the contact (ContactModelSettings::friction_coefficient): a contact at rest sticks, on
+// the link's surface normal, with the prior's cone or the one its force needs; one whose point moves
+// along the surface slides; on an edge of the link's shapes the force gives the normal.
+TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves) {
+  Loop loop;
+  loop.settings.contact_model.smoothing_force = 1.0;
+  loop.settings.contact_model.friction_coefficient = 0.5;
+  Controller controller(loop.model, loop.settings, hold(loop.target));
+  const Model& model = *loop.model;
+  Data d(model);
+  forwardKinematics(model, d, loop.x.head(7));
+  const Eigen::Matrix3d R3 = d.link_placement[3].rotation;
+  // On link 3's cylinder (radius 6.5 cm about its z axis), whose outward normal there is the link's x.
+  const Eigen::Vector3d point = pointPosition(d, 3, Eigen::Vector3d(0.065, 0.0, 0.1));
+  const Eigen::Vector3d inward = -R3.col(0), along = R3.col(2);
+  const ContactSet& set = controller.ocp().contacts();
+  Eigen::VectorXd x = loop.x;
+  x.tail(7).setZero();
+  const ContactFeedback stuck{3, point, 10.0 * inward + 3.0 * along};  // 30 % of λ_n: inside 0.9 μ = 45 %
+  controller.update(0.0, x, std::vector<ContactFeedback>{stuck});
+  ASSERT_TRUE(set.isActive(3));
+  const SpringContact& spring = set.onLink(3);
+  EXPECT_TRUE(spring.frictional());
+  EXPECT_FALSE(spring.slides);
+  EXPECT_TRUE(spring.normal().isApprox(inward, 1e-12));
+  EXPECT_EQ(spring.friction_coefficient, 0.5);
+  EXPECT_NEAR((spring.force(point) - stuck.force).norm(), 0.0, 1e-12);
+  // A tangential force of 60 % of λ_n is more than the prior's cone holds: μ is raised to 0.6 / 0.9.
+  const ContactFeedback gripping{3, point, 10.0 * inward + 6.0 * along};
+  controller.update(1e-3, x, std::vector<ContactFeedback>{gripping});
+  EXPECT_NEAR(set.onLink(3).friction_coefficient, 0.6 / 0.9, 1e-12);
+  EXPECT_NEAR((set.onLink(3).force(point) - gripping.force).norm(), 0.0, 1e-12);
+  // Joint 1 turning at 0.1 rad/s moves the point along the surface at ≈ 1 cm/s: it slides.
+  x(7) = 0.1;
+  controller.update(2e-3, x, std::vector<ContactFeedback>{stuck});
+  EXPECT_TRUE(set.onLink(3).slides);
+  EXPECT_FALSE(set.onLink(3).frictional());
+  EXPECT_TRUE(set.onLink(3).normal().isApprox(inward, 1e-12));
+  EXPECT_NEAR((set.onLink(3).force(point) - stuck.force).norm(), 0.0, 1e-12);
+  // On the rim of link 7's flange cylinder (radius 4 cm, its face at z = 7.8 cm) the surface normal is
+  // no normal: the spring is oriented by λ̃.
+  x(7) = 0.0;
+  const Eigen::Vector3d rim = pointPosition(d, 7, Eigen::Vector3d(0.04, 0.0, 0.078));
+  const Eigen::Vector3d pushed = -d.link_placement[7].rotation * Eigen::Vector3d(1.0, 0.0, 1.0).normalized();
+  controller.update(3e-3, x, std::vector<ContactFeedback>{{7, rim, 8.0 * pushed}});
+  EXPECT_TRUE(set.onLink(7).normal().isApprox(pushed, 1e-12));
+  EXPECT_NEAR((set.onLink(7).force(rim) - 8.0 * pushed).norm(), 0.0, 1e-12);
+  // With μ₀ = 0 the springs are the normal-only ones of before.
+  loop.settings.contact_model.friction_coefficient = 0.0;
+  Controller normal_only(loop.model, loop.settings, hold(loop.target));
+  normal_only.update(0.0, x, std::vector<ContactFeedback>{stuck});
+  EXPECT_FALSE(normal_only.ocp().contacts().onLink(3).frictional());
+  EXPECT_FALSE(normal_only.ocp().contacts().onLink(3).slides);
+  EXPECT_TRUE(normal_only.ocp().contacts().onLink(3).normal().isApprox(stuck.force.normalized(), 1e-12));
 }
 
 TEST(Controller, WithoutContactFeedbackTheOcpHasNoContacts) {
@@ -329,12 +390,17 @@ TEST(Controller, UpdateAllocatesNothing) {
   Eigen::VectorXd bad = loop.x;
   bad(0) = std::numeric_limits<double>::infinity();
   Eigen::VectorXd u(7);
-  for (const double time_constant : {0.0, 0.02, -1.0}) {
-    // −1: the rigid-contact model of obstacle.yaml (one-sided, persisting, estimated stiffness).
+  for (const double time_constant : {0.0, 0.02, -1.0, -2.0}) {
+    // −1: the rigid-contact model of obstacle.yaml (one-sided, persisting, estimated stiffness);
+    // −2: with its friction model as well (stuck springs at rest, sliding ones while the arm moves:
+    // the state's velocity alternates below).
     loop.settings.force_direction_time_constant = std::max(0.0, time_constant);
     loop.settings.contact_model.smoothing_force = time_constant < 0.0 ? 1.0 : 0.0;
     loop.settings.contact_model.persistence = time_constant < 0.0 ? 0.3 : 0.0;
     loop.settings.contact_model.estimate_stiffness = time_constant < 0.0;
+    loop.settings.contact_model.friction_coefficient = time_constant < -1.5 ? 0.5 : 0.0;
+    Eigen::VectorXd moving = loop.x;
+    moving(7) = 0.2;
     Controller controller(loop.model, loop.settings, hold(loop.target));
     controller.update(0.0, loop.x, sets[1]);
     long allocations = 0;
@@ -342,7 +408,7 @@ TEST(Controller, UpdateAllocatesNothing) {
       test::CountAllocations counter;
       for (int i = 1; i < 60; ++i) {
         const auto& feedback = sets[static_cast<size_t>(i % 4)];
-        const Command& c = controller.update(1e-3 * i, i == 30 ? bad : loop.x, feedback);
+        const Command& c = controller.update(1e-3 * i, i == 30 ? bad : (i % 3 == 0 ? moving : loop.x), feedback);
         controller.computePolicyTorque(c, loop.x, u);
       }
       allocations = counter.count();

@@ -4,4 +4,5 @@ if(CFMPC_CAN_COUNT_ALLOCATIONS)
   cfmpc_add_test(test_mujoco_plant_allocation mujoco/test_mujoco_plant_allocation.cpp
     ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp LIBS cfmpc::mujoco LABELS "allocation;mujoco")
 endif()
+cfmpc_add_test(test_plant_friction mujoco/test_plant_friction.cpp LIBS cfmpc::mujoco LABELS mujoco)
 cfmpc_add_test(test_mujoco_joint_torque mujoco/test_mujoco_joint_torque.cpp LIBS cfmpc::mujoco mujoco::mujoco LABELS mujoco)

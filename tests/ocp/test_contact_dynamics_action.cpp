@@ -26,6 +26,11 @@ struct ActionCase {
   // is checked to 1e-6 in tests/ocp/test_spring_contact.cpp, the costs on it in test_costs.cpp.
   double tolerance = 1e-6;
   bool known_torque = false;  // a known joint torque d̂ of up to 5 N m on every joint
+  double friction_coefficient = 0.0;  // > 0: the friction form (spring_contact.hpp), one-sided
+  // The dynamics' central-difference step. The friction form's saturation bends over c/k_t ≥ 1.3 mm
+  // (placeContacts), so at h = 1e-4 rad (r_c moves ≈ 1e-4 m) its truncation reaches ≈ (1e-4 / 1.3e-3)²
+  // ≈ 6e-3 of Fx; at 3e-5 it is ≈ 5e-4 at worst, and rounding ≈ 3e-7.
+  double step = 1e-4;
 };
 std::ostream& operator<<(std::ostream& os, const ActionCase& c) { return os << c.name; }
 
@@ -37,8 +42,13 @@ std::shared_ptr<const Model> lwr() {
 // Contacts on `count` links, as built from feedback at the configuration q: a point near the link's
 // first collision shape and a force of 5–25 N in a random direction. One-sided with a smoothing force
 // of 20 N, those forces span the ramp: its tail (|λ̃| < 10 N, δ < 0), its middle and its linear part.
+// With friction μ the normal is up to 55° off the force, so that some contacts are stuck and some
+// at 0.9 of their cone (where the force lies beyond it); k_t = 0.3 k_env, so that the cone's bend,
+// over c/k_t ≥ 1.4 N / 1050 N/m ≈ 1.3 mm, is wide against the differences' steps: the node checks the
+// chain ∂λ/∂r_c J through the dynamics and the costs, and test_spring_contact.cpp checks ∂λ/∂r_c
+// itself where it bends hardest.
 void placeContacts(const Model& model, const Eigen::VectorXd& q, int count, test::RandomStates& rnd, ContactSet& set,
-                   double smoothing_force = 0.0) {
+                   double smoothing_force = 0.0, double friction_coefficient = 0.0) {
   Data data(model);
   forwardKinematics(model, data, q);
   set.clear();
@@ -48,7 +58,15 @@ void placeContacts(const Model& model, const Eigen::VectorXd& q, int count, test
     const Eigen::Vector3d local = model.link(link).collision_shapes.front().placement.translation + rnd.vector3(0.05);
     const Eigen::Vector3d direction = rnd.vector3().normalized();
     ContactFeedback feedback{link, pointPosition(data, link, local), (15.0 + 10.0 * rnd.vector3()(0)) * direction};
-    set.set(SpringContact::fromFeedback(feedback, data.link_placement[static_cast<size_t>(link)], 3500.0, smoothing_force));
+    const Transform& placement = data.link_placement[static_cast<size_t>(link)];
+    if (friction_coefficient == 0.0) {
+      set.set(SpringContact::fromFeedback(feedback, placement, 3500.0, smoothing_force));
+      continue;
+    }
+    const Eigen::Vector3d tilt = rnd.vector3().cross(direction);
+    const Eigen::Vector3d normal = Eigen::AngleAxisd(0.96 * std::abs(rnd.vector3()(1)), tilt.normalized()) * direction;
+    set.set(SpringContact::withFriction(feedback, placement, normal, 3500.0, smoothing_force, 0.3 * 3500.0,
+                                        friction_coefficient, 0.9));
   }
 }
 
@@ -64,7 +82,7 @@ TEST_P(ContactDynamicsActionTest, DynamicsDerivativesMatchNumDiff) {
   auto contacts = std::make_shared<ContactSet>(model->nq());
   auto known = std::make_shared<KnownJointTorque>(model->nv());
   auto action = std::make_shared<ContactDynamicsAction>(model, contacts, 0.025, NodeKind::Running, GetParam().integrator, known);
-  NumDiffActionModel numdiff(action, NumDiffSettings{true, 1e-4, false, 0.0});
+  NumDiffActionModel numdiff(action, NumDiffSettings{true, GetParam().step, false, 0.0});
   auto data = action->createData();
   auto nd_data = numdiff.createData();
   test::RandomStates rnd(*model, 21);
@@ -72,7 +90,8 @@ TEST_P(ContactDynamicsActionTest, DynamicsDerivativesMatchNumDiff) {
   Data scratch(*model);
   for (int s = 0; s < 10; ++s) {
     const Eigen::VectorXd q = rnd.configuration();
-    placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force);
+    placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force,
+                  GetParam().friction_coefficient);
     ASSERT_EQ(contacts->size(), GetParam().contacts);
     Eigen::VectorXd x(2 * n);
     x << q, rnd.vector();
@@ -100,7 +119,8 @@ TEST_P(ContactDynamicsActionTest, AccelerationUsesThePredictedContactForces) {
   const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector(), u = rnd.vector(10.0);
   const Eigen::VectorXd d = GetParam().known_torque ? rnd.vector(5.0) : Eigen::VectorXd::Zero(n);
   if (GetParam().known_torque) ASSERT_TRUE(known->set(d));
-  placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force);
+  placeContacts(*model, q, GetParam().contacts, rnd, *contacts, GetParam().smoothing_force,
+                  GetParam().friction_coefficient);
   Eigen::VectorXd x(2 * n);
   x << q, v;
   action.calc(*data, x, u);
@@ -127,7 +147,9 @@ INSTANTIATE_TEST_SUITE_P(Contacts, ContactDynamicsActionTest,
                                            ActionCase{"two_one_sided_explicit", 2, EulerIntegrator::Explicit, 20.0, 1e-4},
                                            ActionCase{"seven_one_sided_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4},
                                            ActionCase{"none_known_torque_explicit", 0, EulerIntegrator::Explicit, 0.0, 1e-6, true},
-                                           ActionCase{"two_known_torque_semi_implicit", 2, EulerIntegrator::SemiImplicit, 0.0, 1e-6, true}),
+                                           ActionCase{"two_known_torque_semi_implicit", 2, EulerIntegrator::SemiImplicit, 0.0, 1e-6, true},
+                                           ActionCase{"two_friction_explicit", 2, EulerIntegrator::Explicit, 20.0, 1e-4, false, 0.5, 3e-5},
+                                           ActionCase{"seven_friction_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4, false, 0.5, 3e-5}),
                          [](const ::testing::TestParamInfo<ActionCase>& info) { return info.param.name; });
 
 // The whole node, dynamics and every cost of the paper, against its numdiff twin: Fx, Fu, Lx, Lu.
@@ -155,7 +177,7 @@ TEST_P(ContactDynamicsActionTest, NodeWithAllCostsMatchesNumDiff) {
   const ActionModel& running = ocp.problem().runningModel(0);
   const ActionModel& terminal = ocp.problem().terminalModel();
   auto non_owning = [](const ActionModel& m) { return std::shared_ptr<const ActionModel>(&m, [](const ActionModel*) {}); };
-  NumDiffActionModel numdiff_running(non_owning(running), NumDiffSettings{true, 1e-4, false, 0.0});
+  NumDiffActionModel numdiff_running(non_owning(running), NumDiffSettings{true, GetParam().step, false, 0.0});
   NumDiffActionModel numdiff_costs(non_owning(running), NumDiffSettings{true, 1e-6, false, 0.0});
   NumDiffActionModel numdiff_terminal(non_owning(terminal), NumDiffSettings{true, 1e-6, false, 0.0});
   auto d = running.createData(), nd = numdiff_running.createData(), ndc = numdiff_costs.createData();
@@ -163,7 +185,10 @@ TEST_P(ContactDynamicsActionTest, NodeWithAllCostsMatchesNumDiff) {
   Data scratch(*model);
   for (int s = 0; s < 10; ++s) {
     const Eigen::VectorXd q = rnd.configuration();
-    placeContacts(*model, q, GetParam().contacts, rnd, ocp.contacts());
+    // The friction form with its costs; the other cases as the paper's springs (one-sided ones are
+    // checked with the costs in test_costs.cpp).
+    const double mu = GetParam().friction_coefficient;
+    placeContacts(*model, q, GetParam().contacts, rnd, ocp.contacts(), mu > 0.0 ? GetParam().smoothing_force : 0.0, mu);
     Eigen::VectorXd x(2 * n);
     x << q, rnd.vector(2.0);
     const Eigen::VectorXd u = gravityTorque(*model, scratch, q) + rnd.vector(2.0);
@@ -175,8 +200,9 @@ TEST_P(ContactDynamicsActionTest, NodeWithAllCostsMatchesNumDiff) {
     numdiff_costs.calcDiff(*ndc, x, u);
     ASSERT_TRUE(std::isfinite(d->cost));
     EXPECT_DOUBLE_EQ(d->cost, nd->cost);
-    EXPECT_LT(test::relativeError(d->Fx, nd->Fx), 1e-6) << "state " << s;
-    EXPECT_LT(test::relativeError(d->Fu, nd->Fu), 1e-6) << "state " << s;
+    const double dynamics_tolerance = mu > 0.0 ? GetParam().tolerance : 1e-6;
+    EXPECT_LT(test::relativeError(d->Fx, nd->Fx), dynamics_tolerance) << "state " << s;
+    EXPECT_LT(test::relativeError(d->Fu, nd->Fu), dynamics_tolerance) << "state " << s;
     const double gradient_scale = std::max(1.0, d->Lx.cwiseAbs().maxCoeff());
     EXPECT_LT((d->Lx - ndc->Lx).cwiseAbs().maxCoeff(), 1e-6 * gradient_scale) << "state " << s << "\n" << (d->Lx - ndc->Lx).transpose();
     EXPECT_LT((d->Lu - ndc->Lu).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, d->Lu.cwiseAbs().maxCoeff())) << "state " << s;

@@ -1,6 +1,7 @@
-// The spring contact of paper eqs. (5)–(9), two-sided as published and one-sided
+// The spring contact of paper eqs. (5)–(9), two-sided as published, one-sided and with friction
 // (ocp/spring_contact.hpp): the force it promises at the fed-back point, its shape away from it,
-// and the slope φ'(δ) that scales ∂λ/∂q = −φ' K J, against central differences.
+// and the slope φ'(δ) that scales ∂λ/∂q = −φ' K J and the friction form's ∂λ/∂r_c, against central
+// differences.
 
 #include <gtest/gtest.h>
 
@@ -72,6 +73,87 @@ TEST(SpringContact, ForceSlopeIsTheRampDerivative) {
   }
   const SpringContact paper = SpringContact::fromFeedback(kFeedback, kLink, kStiffness);
   EXPECT_EQ(paper.forceSlope(kFeedback.point), 1.0);
+}
+
+// The friction form (spring_contact.hpp): a normal 30° off λ̃ and μ = 1, so λ̃ lies at 58 % of the
+// cone (tan 30° / 1), stuck.
+const Eigen::Vector3d kNormal =
+    Eigen::AngleAxisd(0.5236, kFeedback.force.unitOrthogonal()).toRotationMatrix() * kFeedback.force.normalized();
+constexpr double kSmoothingForce = 1.0, kTangentialStiffness = 2000.0;
+
+SpringContact frictional(double mu, const ContactFeedback& feedback = kFeedback) {
+  return SpringContact::withFriction(feedback, kLink, kNormal, kStiffness, kSmoothingForce, kTangentialStiffness, mu, 0.9);
+}
+
+TEST(SpringContactFriction, PromisesTheFedBackForceAtTheFedBackPoint) {
+  for (const double mu : {0.2, 0.5, 1.0, 3.0}) {
+    const SpringContact c = frictional(mu);
+    EXPECT_TRUE(c.frictional());
+    EXPECT_TRUE(c.normal().isApprox(kNormal, 1e-14));
+    EXPECT_LT((c.force(kFeedback.point) - kFeedback.force).norm(), 1e-12 * kFeedback.force.norm()) << mu;
+    // A force beyond 0.9 of the model's cone (tan 30° = 0.577 > 0.9 μ for μ = 0.2, 0.5) raises the
+    // spring's μ to put it at 0.9 of the cone; inside it μ stays.
+    const double ratio = std::tan(0.5236);
+    EXPECT_NEAR(c.friction_coefficient, std::max(mu, ratio / 0.9), 1e-4) << mu;
+  }
+}
+
+// Stuck: a small tangential motion u from r̃ (here with r̃'s tangential force 0, the feedback along
+// the normal) is resisted by k_t u; sliding: however far the point is dragged, |λ_t| stays below
+// μ λ_n and tends to it.
+TEST(SpringContactFriction, SticksBelowTheConeAndSlidesAtItsEdge) {
+  const double mu = 0.5;
+  const ContactFeedback along_normal{3, kFeedback.point, 12.0 * kNormal};
+  const SpringContact c = frictional(mu, along_normal);
+  const Eigen::Vector3d t = kNormal.unitOrthogonal();
+  const Eigen::Vector3d small = c.force(along_normal.point + 1e-5 * t);
+  EXPECT_NEAR(small.dot(t), -kTangentialStiffness * 1e-5, 1e-4 * kTangentialStiffness * 1e-5);
+  EXPECT_NEAR(small.dot(kNormal), 12.0, 1e-9);
+  double previous = 0.0;
+  for (const double u : {1e-3, 3e-3, 1e-2, 3e-2, 0.1, 1.0}) {
+    const Eigen::Vector3d f = c.force(along_normal.point + u * t);
+    const double normal_force = f.dot(kNormal), tangential = (f - normal_force * kNormal).norm();
+    EXPECT_NEAR(normal_force, 12.0, 1e-9) << u;
+    EXPECT_LT(tangential, mu * normal_force) << u;
+    EXPECT_GT(tangential, previous) << u;
+    previous = tangential;
+  }
+  EXPECT_GT(previous, 0.9999 * mu * 12.0);  // 1 m: |f_s| = 333 c, |λ_t| = c (1 − 4.5e-6)
+}
+
+// ∂λ/∂r_c against central differences of λ (h = 1e-7 m: the saturation's third derivative is
+// ≈ k_t / (c/k_t)² ≈ 1e10 N/m³ at the cone edge, so truncation h² ∂³λ / 6 ≈ 2e-5 N/m, and rounding
+// ε |λ| / h ≈ 2e-8 N/m, both well under 1e-6 k_env), stuck, at the cone's edge (|f_s| = c), sliding
+// (|f_s| = 10 c), each deep in contact and in the one-sided ramp's tail.
+TEST(SpringContactFriction, ForceGradientMatchesCentralDifferences) {
+  const SpringContact c = frictional(0.8);
+  const Eigen::Vector3d t = kNormal.unitOrthogonal(), b = kNormal.cross(t);
+  const double h = 1e-7;
+  for (const double depth : {-3e-4, 0.0, 1e-3, 5e-3}) {           // δ [m]: the ramp's tail to deep
+    for (const double stuck_over_cone : {0.0, 0.3, 1.0, 10.0}) {  // |f_s| / c: stuck to sliding
+      Eigen::Vector3d r = c.environment_point - depth * kNormal;  // f_s = 0 here
+      const double cone = c.friction_coefficient * c.force(r).dot(kNormal);
+      r -= (stuck_over_cone * cone / kTangentialStiffness) * (0.6 * t + 0.8 * b);
+      const Eigen::Matrix3d analytic = c.forceGradient(r);
+      Eigen::Matrix3d numeric;
+      for (int j = 0; j < 3; ++j) {
+        const Eigen::Vector3d e = Eigen::Vector3d::Unit(j) * h;
+        numeric.col(j) = (c.force(r + e) - c.force(r - e)) / (2.0 * h);
+      }
+      EXPECT_LT((analytic - numeric).cwiseAbs().maxCoeff(), 1e-6 * kStiffness)
+          << "depth " << depth << ", |f_s|/c " << stuck_over_cone << "\n" << analytic << "\n" << numeric;
+      // And the point is where it was meant to be on the cone.
+      const Eigen::Vector3d f = c.force(r);
+      const double normal_force = f.dot(kNormal);
+      const double tangential = (f - normal_force * kNormal).norm();
+      EXPECT_NEAR(tangential, cone * stuck_over_cone / std::sqrt(1.0 + stuck_over_cone * stuck_over_cone),
+                  1e-9 * (1.0 + cone));
+    }
+  }
+  // Without friction the gradient is the paper's −K, or −φ' K one-sided.
+  const SpringContact paper = SpringContact::fromFeedback(kFeedback, kLink, kStiffness);
+  EXPECT_TRUE(paper.forceGradient(kFeedback.point).isApprox(-paper.stiffness, 1e-15));
+  EXPECT_FALSE(paper.frictional());
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // test_scenario_figures.cpp, through MuJoCo's contacts and joint model, against the same bounds, the
 // paper's own figures.
 //
-// The obstacle runs with friction μ = 1 on the box. The hybrid runs with the wall and the hand
+// The obstacle runs with friction μ = 1 on the box (MuJoCo's soft friction, and its own rigid contact
+// that grips). The hybrid runs with the wall and the hand
 // frictionless, the contact the controller's spring model (eqs. 6–9) and the paper assume: with
 // μ = 1 the circle drags the end effector along the wall and the hand drags link 3, and the
 // shortened hybrid (twice the paper's speed) leaves the paper's bounds — README.md, "On MuJoCo",
@@ -72,6 +73,32 @@ TEST(MujocoScenarioFigures, ObstacleWithAnUnknownKilogramAtTheFlange) {
   overrides.push_back("disturbance.enabled=false");
   const ScenarioSummary without = runScenario(loadScenario(kObstacle, overrides));
   EXPECT_GT(without.max_contact_force_N, 30.0);
+}
+
+// MuJoCo's own rigid contact (solref 0.02 s) with μ = 1: the box grips link 3 at its edge. With the
+// controller's friction model (contact_model.friction_coefficient = 0.5, README's) the contact is
+// predicted stuck and the link rests below the barrier after the impact's 50 ms, every update Ok;
+// with normal-only springs the link chatters along the edge far past it (99.8 N on the full run).
+// Shortened by its end (10 s instead of 14 s), not by its speed as test::shortObstacle is: twice as
+// fast, the rigid box's impact (29 N) has not decayed 50 ms later (17.7 N), which is the rigid-contact
+// campaign's subject, not friction's.
+TEST(MujocoScenarioFigures, ObstacleOnMujocosRigidContactThatGripsStaysBelowTheBarrier) {
+  auto overrides = onMujoco({"duration=10.0", "reference.segments.2.end=10.0"});
+  overrides.push_back("world.obstacles.0.material={stiffness: mujoco_default, friction_coefficient: 1}");
+  overrides.push_back("controller.contact_model.friction_coefficient=0.5");
+  const ScenarioSummary s = runScenario(loadScenario(kObstacle, overrides));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  EXPECT_EQ(s.onset.link, 3);
+  EXPECT_GT(s.onset.impact_peak_N, 10.0) << "the arm must really reach the box";
+  EXPECT_LE(s.onset.max_after_impact_N, 15.0);
+  EXPECT_GT(s.onset.max_after_impact_N, 10.0) << "the arm must really lean on the box";
+  ASSERT_EQ(s.status_counts.size(), 1u);
+  EXPECT_EQ(s.status_counts[0].first, "ok");
+  overrides.push_back("controller.contact_model.friction_coefficient=0");
+  const ScenarioSummary normal_only = runScenario(loadScenario(kObstacle, overrides));
+  std::cout << toText(normal_only);
+  EXPECT_GT(normal_only.onset.max_after_impact_N, 30.0);
 }
 
 TEST(MujocoScenarioFigures, FrictionlessHybridReachesThePaperFigures) {

@@ -1,5 +1,5 @@
 // The simulator as a whole: the human hand's force depends on how the arm yields, several sources
-// on one link combine as documented, friction follows the regularized Coulomb law, the feedback it
+// on one link combine as documented, friction sticks and slides by its law, the feedback it
 // emits passes the controller's own plausibility check, a contact too stiff for the sub-step is
 // refused, and it repeats itself for a seed. Also the hand's scripted path on its own.
 
@@ -186,33 +186,58 @@ TEST(SimTrueContacts, OnlyTheLinksDeepestShapeTouchesAnObstacle) {
   EXPECT_LT((c->point - Eigen::Vector3d(0, 0, 0.3805)).norm(), 1e-12);
 }
 
-TEST(SimTrueContacts, FrictionIsRegularizedCoulomb) {
-  // Link 1 spinning at 2 rad/s about its vertical axis against a wall at x = 0.06 facing −x: its
-  // sphere (r = 0.07, deeper than the r = 0.065 cylinder) is 1 cm in and slides at 0.14 m/s along
-  // y; the friction is −μ λ_n v_t / √(|v_t|² + v_s²).
+// The stick–slip law (true_contacts.hpp), evaluated at a sequence of states: link 1's sphere (r = 0.07)
+// 1 cm into a wall at x = 0.06 facing −x (λ_n = 100 N, μ = 0.5: the cone holds 50 N), spun by joint 1
+// at ω = ±1 rad/s. Its contact point stands still while its surface slides along y at ω r: the
+// stretch grows by ω r Δt, the stick spring (k_t = k = 1e4 N/m, no damping) pulls back k_t r θ while
+// that is below 50 N (θ turned so far), holds 50 N beyond it (sliding), and from there a turn back by
+// δθ lowers it by k_t r δθ at once (stuck again). A contact that ends forgets its stretch.
+TEST(SimTrueContacts, FrictionSticksBelowTheConeAndSlidesAtItsEdge) {
   const Model model = loadUrdf(kLwr);
-  Data data(model);
-  Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
-  v(0) = 2.0;
-  forwardKinematics(model, data, Eigen::VectorXd::Zero(7), v);
   ContactMaterial wall;
   wall.stiffness = 1e4;
   wall.damping = 0.0;
   wall.friction_coefficient = 0.5;
   Environment environment;
   environment.add(Obstacle::plane("wall", Eigen::Vector3d(0.06, 0, 0), -Eigen::Vector3d::UnitX(), wall));
-  // M's factor, as the plant leaves it, for the regularization check (inactive at this mass).
-  RigidBodyPlant plant(model);
-  plant.reset(Eigen::VectorXd::Zero(7), v);
-  TrueContacts contacts(model);
-  contacts.evaluate(model, plant.data(), environment, {}, 0.0, 1e-4);
-  const TrueContact* c = contacts.ofLink(1);
-  ASSERT_NE(c, nullptr);
-  const double normal = 1e4 * 0.01;
-  const Eigen::Vector3d sliding(0, 2.0 * 0.07, 0);
-  const Eigen::Vector3d expected = -normal * Eigen::Vector3d::UnitX() -
-                                   0.5 * normal / std::sqrt(sliding.squaredNorm() + 0.01 * 0.01) * sliding;
-  EXPECT_LT((c->force - expected).norm(), 1e-9) << c->force.transpose() << " vs " << expected.transpose();
+  RigidBodyPlant plant(model);  // M's factor, as the plant leaves it, for the step's bound on k_t
+  plant.reset(Eigen::VectorXd::Zero(7), Eigen::VectorXd::Zero(7));
+  Data data(model);
+  data.mass_matrix_factor = plant.data().mass_matrix_factor;
+  TrueContacts contacts(model, environment.size());
+  double time = 0.0;
+  const auto forceAfter = [&](double dt, double omega) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+    v(0) = omega;
+    forwardKinematics(model, data, Eigen::VectorXd::Zero(7), v);
+    time += dt;
+    contacts.evaluate(model, data, environment, {}, time, 1e-4);
+    const TrueContact* c = contacts.ofLink(1);
+    EXPECT_NE(c, nullptr);
+    return c ? c->force : Eigen::Vector3d::Zero().eval();
+  };
+  const double k = 1e4, r = 0.07;
+  EXPECT_NEAR(forceAfter(0.0, 1.0).y(), 0.0, 1e-12);  // stuck where it touched
+  double turned = 0.0;
+  for (const double dt : {0.005, 0.015, 0.03}) {
+    turned += dt;
+    const Eigen::Vector3d f = forceAfter(dt, 1.0);
+    EXPECT_NEAR(f.x(), -100.0, 1e-9);
+    EXPECT_NEAR(f.y(), -k * r * turned, 1e-9) << turned;
+    EXPECT_LT(std::abs(f.y()), 50.0) << turned;
+  }
+  // Beyond 50 N / (k r) = 0.0714 rad it slides at the cone's edge.
+  for (const double dt : {0.03, 0.07, 0.15}) {
+    const Eigen::Vector3d f = forceAfter(dt, 1.0);
+    EXPECT_NEAR(f.y(), -50.0, 1e-9) << dt;
+  }
+  // Turned back by 0.05 rad: stuck again, 35 N less.
+  EXPECT_NEAR(forceAfter(0.05, -1.0).y(), -50.0 + k * r * 0.05, 1e-9);
+  // The wall gone for an evaluation, then back: stuck afresh.
+  time += 0.01;
+  contacts.evaluate(model, data, Environment{}, {}, time, 1e-4);
+  EXPECT_EQ(contacts.ofLink(1), nullptr);
+  EXPECT_NEAR(forceAfter(0.01, 1.0).y(), 0.0, 1e-12);
 }
 
 // ---- configuration ----

@@ -6,6 +6,7 @@
 // estimator and the controller's feedback check share.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "cfmpc/spatial/transform.hpp"
 
@@ -97,5 +98,14 @@ struct CollisionShape {
   // The area of the surface [m²].
   double surfaceArea() const;
 };
+
+// A point this far inside another shape of a union [m] is not on the union's surface.
+constexpr double kUnionInsideTolerance = 1e-9;
+
+// The surface point of the union of `shapes` (one parent frame) nearest to `point_in_parent`, with its
+// outward normal: the nearest of the shapes' surface points that is not inside another shape; if
+// every candidate is inside another shape, the nearest candidate. Requires !shapes.empty(). No
+// allocation.
+SurfacePoint nearestUnionSurfacePoint(const std::vector<CollisionShape>& shapes, const Eigen::Vector3d& point_in_parent);
 
 }  // namespace cfmpc

@@ -55,6 +55,22 @@ struct ContactModelSettings {
   bool estimate_stiffness = false;
   double prior_force = 5.0;
   double maximum_step_frequency = 1.3;
+  // Friction at the contact (not in the paper; the friction form of spring_contact.hpp). A contact whose
+  // point moves along the surface faster than `sliding_speed` [m/s] (by the measured q, q̇) slides:
+  // its kinetic friction keeps the measured share of the normal force. One that does not sticks, with
+  // tangential stiffness k_t = `tangential_stiffness_ratio` k about its stick point, sliding smoothly
+  // at the cone μ λ_n. The true μ is as unknown as the stiffness: the cone's μ is the larger of the
+  // prior `friction_coefficient` μ₀ and the fed-back |λ̃_t| / λ̃_n over `maximum_stick_ratio` (a stuck
+  // contact holds at least what it holds now). A μ₀ above the truth predicts, for a contact at rest
+  // that then moves, a friction the command fights until it slides. The spring's normal is the link's
+  // surface normal at r̃ (its collision shapes), since λ̃ leans off the normal by as much as friction
+  // holds; λ̃'s direction where the link has no shapes or λ̃ is more than 60° off that normal (no
+  // friction of a robot's cover holds that much: the point is on an edge the shapes round off).
+  // Needs one-sided springs. μ₀ = 0: normal-only springs, the paper's.
+  double friction_coefficient = 0.0;
+  double tangential_stiffness_ratio = 1.0;
+  double maximum_stick_ratio = 0.9;
+  double sliding_speed = 0.001;
 };
 
 struct ControllerSettings {
@@ -166,10 +182,15 @@ class Controller {
   void safeCommand(ControllerStatus status);
   bool plausible(const Eigen::Ref<const Eigen::VectorXd>& measured_state) const;
   bool setReferences(double t);
-  void ingestFeedback(double t, Span<ContactFeedback> feedback);
+  // `velocity`: the measured q̇ (nv), which tells a sliding contact from a stuck one.
+  void ingestFeedback(double t, Span<ContactFeedback> feedback, const Eigen::Ref<const Eigen::VectorXd>& velocity);
   ContactFeedback filtered(double t, const ContactFeedback& feedback);
-  double springStiffness(const ContactFeedback& feedback, bool running);
+  // k of the spring: k_env, or estimated along `normal` (unit, world) when estimate_stiffness.
+  double springStiffness(const ContactFeedback& feedback, const Eigen::Vector3d& normal, bool running);
   double effectiveMass(int link, const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal);
+  // The direction the normal force of `feedback` acts in on its link (ContactModelSettings::friction_coefficient).
+  Eigen::Vector3d contactNormal(const ContactFeedback& feedback) const;
+  SpringContact buildSpring(const ContactFeedback& measured, bool running, const Eigen::Ref<const Eigen::VectorXd>& velocity);
   void prepareWarmStart(double t);
 
   std::shared_ptr<Model> model_;  // the controller's own copy: setLinkInertia changes it

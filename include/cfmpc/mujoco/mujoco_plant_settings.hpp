@@ -21,6 +21,13 @@ struct MujocoPlantSettings {
   // contact is the material's spring-damper on the link's own inertia; MuJoCo's default 0.9–0.95
   // would make it 10–20 times heavier, a slower, less damped contact (docs/notes/mujoco-plant.md).
   double impedance = 0.05;  // in [kMinimumImpedance, kMaximumImpedance]
+  // MuJoCo's friction is a soft velocity constraint: at this impedance a contact loaded below its
+  // cone creeps (link 6's sphere under half its cone's load: 14 mm/s, tests/mujoco/
+  // test_plant_friction.cpp) instead of sticking. MuJoCo's noslip solver, run after the main one on
+  // the friction rows alone with these iterations, removes that slip: the same contact stands still,
+  // and above its cone it slides (10 does). 0, the default: MuJoCo's soft friction as it is, on
+  // which README's MuJoCo figures were measured; README's "Friction at the contact" has both.
+  int noslip_iterations = 0;
 };
 
 // MuJoCo's parameters for one (robot body, material) pair.

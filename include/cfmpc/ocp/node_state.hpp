@@ -24,7 +24,7 @@ struct ContactState {
   Eigen::Vector3d point_world = Eigen::Vector3d::Zero();  // r_c(q)
   Eigen::Vector3d force = Eigen::Vector3d::Zero();        // λ(q) = K (r_env − r_c(q)), eq. (5)
   Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian;      // 3 x n, J(q) of r_c (after derivatives)
-  Eigen::Matrix<double, 3, Eigen::Dynamic> force_dq;      // 3 x n, ∂λ/∂q = −K J, eq. (11) (× φ'(δ) one-sided)
+  Eigen::Matrix<double, 3, Eigen::Dynamic> force_dq;      // 3 x n, ∂λ/∂q = −K J, eq. (11) (× φ'(δ) one-sided; friction form: ∂λ/∂r_c J)
 };
 
 struct NodeState {

@@ -108,6 +108,7 @@ struct Scenario {
   // and sensor taken out of the command (estimation/joint_torque_feedback.hpp).
   std::optional<JointTorqueFeedbackSettings> joint_torque_feedback;
   double mujoco_impedance = MujocoPlantSettings{}.impedance;  // plant.mujoco.impedance
+  int mujoco_noslip_iterations = MujocoPlantSettings{}.noslip_iterations;  // plant.mujoco.noslip_iterations
   std::vector<int> body_links;   // the links whose true contact force max_contact_force_N takes
   std::vector<ScenarioPhase> phases;
   int log_every = 10;            // control periods between rows of log.csv
