@@ -29,7 +29,8 @@ struct ActionCase {
   double friction_coefficient = 0.0;  // > 0: the friction form (spring_contact.hpp), one-sided
   // The dynamics' central-difference step. The friction form's saturation bends over c/k_t ≥ 1.3 mm
   // (placeContacts), so at h = 1e-4 rad (r_c moves ≈ 1e-4 m) its truncation reaches ≈ (1e-4 / 1.3e-3)²
-  // ≈ 6e-3 of Fx; at 3e-5 it is ≈ 5e-4 at worst, and rounding ≈ 3e-7.
+  // ≈ 6e-3 of Fx; at 1e-5 it is ≈ 6e-5 at worst (measured: 1.3e-4 at 3e-5 in one build, 6e-5 in
+  // another), and rounding ≈ 1e-6.
   double step = 1e-4;
 };
 std::ostream& operator<<(std::ostream& os, const ActionCase& c) { return os << c.name; }
@@ -148,8 +149,8 @@ INSTANTIATE_TEST_SUITE_P(Contacts, ContactDynamicsActionTest,
                                            ActionCase{"seven_one_sided_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4},
                                            ActionCase{"none_known_torque_explicit", 0, EulerIntegrator::Explicit, 0.0, 1e-6, true},
                                            ActionCase{"two_known_torque_semi_implicit", 2, EulerIntegrator::SemiImplicit, 0.0, 1e-6, true},
-                                           ActionCase{"two_friction_explicit", 2, EulerIntegrator::Explicit, 20.0, 1e-4, false, 0.5, 3e-5},
-                                           ActionCase{"seven_friction_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4, false, 0.5, 3e-5}),
+                                           ActionCase{"two_friction_explicit", 2, EulerIntegrator::Explicit, 20.0, 1e-4, false, 0.5, 1e-5},
+                                           ActionCase{"seven_friction_semi_implicit", 7, EulerIntegrator::SemiImplicit, 20.0, 1e-4, false, 0.5, 1e-5}),
                          [](const ::testing::TestParamInfo<ActionCase>& info) { return info.param.name; });
 
 // The whole node, dynamics and every cost of the paper, against its numdiff twin: Fx, Fu, Lx, Lu.
