@@ -17,65 +17,60 @@ Eigen::Matrix3d frameWithZAxis(const Eigen::Vector3d& z) {
   return R;
 }
 
-SpringContact SpringContact::fromFeedback(const ContactFeedback& feedback, const Transform& link_placement,
-                                          double environment_stiffness, double smoothing_force) {
+namespace {
+
+// The spring of every form along `normal` (unit, world), placed so that its normal force at r̃ is
+// `normal_force` > 0: r_env = r̃ + n φ⁻¹(λ̃_n / k), φ⁻¹(y) = y − s²/(4y) one-sided, y for the paper's.
+SpringContact pressedAlong(const ContactFeedback& feedback, const Transform& link_placement, const Eigen::Vector3d& normal,
+                           double normal_force, double environment_stiffness, double smoothing_force) {
   SpringContact c;
   c.link = feedback.link;
   c.point_in_link = link_placement.inverse().act(feedback.point);
-  const double magnitude = feedback.force.norm();
-  c.frame_rotation = frameWithZAxis(feedback.force / magnitude);
+  c.frame_rotation = frameWithZAxis(normal);
   c.environment_stiffness = environment_stiffness;
-  const Eigen::Vector3d normal = c.frame_rotation.col(2);
   c.stiffness = environment_stiffness * normal * normal.transpose();
-  double depth = magnitude / environment_stiffness;
+  double depth = normal_force / environment_stiffness;
   if (smoothing_force > 0.0) {
     c.smoothing_depth = smoothing_force / environment_stiffness;
-    depth -= c.smoothing_depth * c.smoothing_depth / (4.0 * depth);  // φ⁻¹(|λ̃|/k_env)
+    depth -= c.smoothing_depth * c.smoothing_depth / (4.0 * depth);
   }
   c.environment_point = feedback.point + normal * depth;
   return c;
 }
 
+}  // namespace
+
+SpringContact SpringContact::fromFeedback(const ContactFeedback& feedback, const Transform& link_placement,
+                                          double environment_stiffness, double smoothing_force) {
+  const double magnitude = feedback.force.norm();
+  return pressedAlong(feedback, link_placement, feedback.force / magnitude, magnitude, environment_stiffness, smoothing_force);
+}
 
 SpringContact SpringContact::withFriction(const ContactFeedback& feedback, const Transform& link_placement,
                                           const Eigen::Vector3d& normal, double environment_stiffness,
                                           double smoothing_force, double tangential_stiffness,
                                           double friction_coefficient, double maximum_stick_ratio) {
-  SpringContact c;
-  c.link = feedback.link;
-  c.point_in_link = link_placement.inverse().act(feedback.point);
-  c.frame_rotation = frameWithZAxis(normal);
-  c.environment_stiffness = environment_stiffness;
+  const double normal_force = normal.dot(feedback.force);  // λ̃_n > 0 (the caller's condition)
+  SpringContact c = pressedAlong(feedback, link_placement, normal, normal_force, environment_stiffness, smoothing_force);
   c.stiffness = c.frame_rotation * Eigen::Vector3d(tangential_stiffness, tangential_stiffness, environment_stiffness).asDiagonal() *
                 c.frame_rotation.transpose();
-  c.smoothing_depth = smoothing_force / environment_stiffness;
   c.tangential_stiffness = tangential_stiffness;
-  const double normal_force = normal.dot(feedback.force);  // λ̃_n > 0 (the caller's condition)
   const Eigen::Vector3d tangential_force = feedback.force - normal_force * normal;
   const double tangential = tangential_force.norm();
   c.friction_coefficient = std::max(friction_coefficient, tangential / (maximum_stick_ratio * normal_force));
   const double ratio = tangential / (c.friction_coefficient * normal_force);  // ≤ ρ_max < 1
-  const double depth = normal_force / environment_stiffness;
+  // The stick point: the tangential offset whose saturated force is λ̃_t.
   const Eigen::Vector3d stuck_force = tangential_force / std::sqrt(1.0 - ratio * ratio);
-  c.environment_point = feedback.point + normal * (depth - c.smoothing_depth * c.smoothing_depth / (4.0 * depth)) +
-                        stuck_force / tangential_stiffness;
+  c.environment_point += stuck_force / tangential_stiffness;
   return c;
 }
 
 SpringContact SpringContact::sliding(const ContactFeedback& feedback, const Transform& link_placement,
                                      const Eigen::Vector3d& normal, double environment_stiffness, double smoothing_force) {
-  SpringContact c;
-  c.link = feedback.link;
-  c.point_in_link = link_placement.inverse().act(feedback.point);
-  c.frame_rotation = frameWithZAxis(normal);
-  c.environment_stiffness = environment_stiffness;
-  c.stiffness = environment_stiffness * normal * normal.transpose();
-  c.smoothing_depth = smoothing_force / environment_stiffness;
   const double normal_force = normal.dot(feedback.force);
+  SpringContact c = pressedAlong(feedback, link_placement, normal, normal_force, environment_stiffness, smoothing_force);
   c.slides = true;
   c.sliding_friction = (feedback.force - normal_force * normal) / normal_force;
-  const double depth = normal_force / environment_stiffness;
-  c.environment_point = feedback.point + normal * (depth - c.smoothing_depth * c.smoothing_depth / (4.0 * depth));
   return c;
 }
 

@@ -79,8 +79,7 @@ struct SpringContact {
     if (frictional()) return frictionalForce(contact_point_world, nullptr);
     if (slides) return (normal() + sliding_friction) * normalForce(contact_point_world);
     if (!oneSided()) return stiffness * (environment_point - contact_point_world);
-    const double d = depth(contact_point_world);
-    return (environment_stiffness * 0.5 * (d + std::hypot(d, smoothing_depth))) * normal();
+    return normalForce(contact_point_world) * normal();
   }
   // k_n φ(δ) [N], one-sided.
   double normalForce(const Eigen::Vector3d& contact_point_world) const {
