@@ -41,6 +41,7 @@ add_library(cfmpc
   src/model/model.cpp
   src/model/urdf.cpp
   src/dynamics/argument_size.cpp
+  src/dynamics/base_wrench.cpp
   src/dynamics/cholesky.cpp
   src/dynamics/coriolis_transpose.cpp
   src/dynamics/crba.cpp
@@ -81,6 +82,7 @@ add_library(cfmpc
   src/mpc/controller.cpp
   src/mpc/real_time_runner.cpp
   src/mpc/reference_trajectory.cpp
+  src/estimation/base_wrench_observer.cpp
   src/estimation/contact_particle_filter.cpp
   src/estimation/disturbance_estimator.cpp
   src/estimation/gravity_parameter_estimator.cpp
@@ -88,6 +90,7 @@ add_library(cfmpc
   src/estimation/link_surface.cpp
   src/estimation/momentum_observer.cpp
   src/estimation/nonnegative_least_squares.cpp
+  src/estimation/proprioceptive_contact_estimator.cpp
   src/sim/contact_feedback_channel.cpp
   src/sim/contact_material.cpp
   src/sim/convex_penetration.cpp

@@ -5,6 +5,13 @@
 //   BM_ContactParticleFilterUpdate/contacts:2  the same plus 10 N on link 3 (the hybrid scenario's
 //                                              pair), plus noise;
 //   BM_MomentumObserverUpdate                  MomentumObserver::update on a sampled trajectory.
+//   BM_ProprioceptiveContactEstimatorUpdate/{base_sensor,joint_torques}/contacts:0|1|2,
+//   BM_ProprioceptiveContactEstimatorUpdate/base_sensor_link5/contacts:2
+//                                              ProprioceptiveContactEstimator::update (the observers
+//                                              and the localizer, as a robot's loop calls it), with
+//                                              and without the base F/T sensor, on the exact readings
+//                                              of the arm at rest under the same pushes (the second on
+//                                              link 3 or 5, see the registrations), after the tare.
 //   BM_DisturbanceEstimatorUpdate              the offset-free MPC's estimate as the shipped files run it
 //                                              (links 2-7, a payload on 7), learning on a slow
 //                                              trajectory, with a 1 kg error in the readings.
@@ -13,8 +20,12 @@
 // timing it is warmed up for 400 runs, and the benchmark is skipped with an error if it then tracks
 // another number of contacts than its argument. With the pair on links 7 and 3 it tracks links 7 and
 // 2 (a normal push on link 3 loads joints 1 and 2 only; see contact_particle_filter.hpp).
+// The estimator's readings have no noise: the residual is steady once the observers settle, so its
+// localizer never meets the noisy samples that make the filter's benchmark re-choose a point; its
+// noise model is the estimator's default (σ per joint from the sensors' noise, 0.1 N m floor).
 // Counters: per-call median and worst wall time [µs] of the repetition, rate_Hz = 1e6 / median.
-// Targets to compare with (not asserted): ≥ 2.2 kHz with one contact, ≥ 0.6 kHz with two (MCP-EP).
+// Targets to compare with (not asserted): ≥ 2.2 kHz with one contact, ≥ 0.6 kHz with two (MCP-EP),
+// i.e. ≤ 455 µs and ≤ 1667 µs per update.
 //
 // Usage: cfmpc_bench_estimation [benchmark flags] [path/to/lwr4plus.urdf]
 
@@ -26,6 +37,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cfmpc/dynamics/kinematics.hpp"
@@ -33,6 +45,7 @@
 #include "cfmpc/estimation/contact_particle_filter.hpp"
 #include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
+#include "cfmpc/estimation/proprioceptive_contact_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "model_path.hpp"
 #include "repetitions.hpp"
@@ -48,14 +61,23 @@ const cfmpc::Model& model() {
 
 Eigen::VectorXd genericQ() { return (Eigen::VectorXd(7) << 0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.2).finished(); }
 
-// τ of 10 N along the inward normal at sample `index` of `link`'s surface.
-Eigen::VectorXd normalContactTorque(const cfmpc::ContactParticleFilter& filter, const cfmpc::Data& data, int link,
-                                    size_t index) {
+// 10 N along the inward normal at sample `index` of `link`'s surface: the force (world), its point
+// (world) and its joint torque Jᵀf.
+struct NormalPush {
+  Eigen::Vector3d force, point;
+  Eigen::VectorXd torque;
+};
+
+NormalPush normalPush(const cfmpc::ContactParticleFilter& filter, const cfmpc::Data& data, int link, size_t index) {
   const cfmpc::SurfacePoint& s = filter.surface(link).samples().at(index);
-  const Eigen::Vector3d force = -10.0 * (data.link_placement[static_cast<size_t>(link)].rotation * s.outward_normal);
+  const cfmpc::Transform& X = data.link_placement[static_cast<size_t>(link)];
+  NormalPush p;
+  p.force = -10.0 * (X.rotation * s.outward_normal);
+  p.point = X.act(s.point);
   Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, data.n);
   cfmpc::pointJacobian(data, link, s.point, J);
-  return J.transpose() * force;
+  p.torque = J.transpose() * p.force;
+  return p;
 }
 
 double median(std::vector<double> v) {
@@ -87,8 +109,8 @@ void BM_ContactParticleFilterUpdate(benchmark::State& state, bool refined) {
   if (!refined) settings.point_refinement = 0.0;
   cfmpc::ContactParticleFilter filter(m, settings);
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(7);
-  if (contacts >= 1) tau += normalContactTorque(filter, data, 7, 0);
-  if (contacts >= 2) tau += normalContactTorque(filter, data, 3, 137);
+  if (contacts >= 1) tau += normalPush(filter, data, 7, 0).torque;
+  if (contacts >= 2) tau += normalPush(filter, data, 3, 137).torque;
   constexpr int kDraws = 4096;
   Eigen::MatrixXd noisy(7, kDraws);
   std::mt19937 random(7);
@@ -191,12 +213,91 @@ void BM_DisturbanceEstimatorUpdate(benchmark::State& state) {
   perCallCounters(state, call_us);
 }
 
+// ProprioceptiveContactEstimator::update on what the sensors of the arm at rest at genericQ() read
+// under the first `contacts` of BM_ContactParticleFilterUpdate's pushes (link 7 sample 0, then
+// `second_link` sample 137): τ_J = g(q) − Σ J_iᵀ f_i, W_s = W_g(q) + Σ (f_i; r_i × f_i)
+// (M q̈ + C q̇ + g = τ_J + Σ J_iᵀ f_i at q̈ = q̇ = 0). Free for the tare (0.2 s), pushed from then on;
+// timed after 400 pushed updates.
+void BM_ProprioceptiveContactEstimatorUpdate(benchmark::State& state, bool base_sensor, int second_link) {
+  const int contacts = static_cast<int>(state.range(0));
+  const cfmpc::Model& m = model();
+  cfmpc::Data data(m);
+  const Eigen::VectorXd q = genericQ(), v = Eigen::VectorXd::Zero(7);
+  const Eigen::VectorXd free_torque = cfmpc::gravityTorque(m, data, q);
+  cfmpc::forwardKinematics(m, data, q);
+  cfmpc::Vector6d free_wrench = cfmpc::Vector6d::Zero();
+  for (int k = 0; k < m.numLinks(); ++k) {
+    const cfmpc::Inertia& I = m.link(k).inertia;
+    const Eigen::Vector3d weight = I.mass * m.gravity(), at = data.link_placement[static_cast<size_t>(k)].act(I.com);
+    free_wrench.head<3>() += weight;
+    free_wrench.tail<3>() += at.cross(weight);
+  }
+  cfmpc::ProprioceptiveContactEstimatorSettings settings;
+  settings.base_sensor = base_sensor;
+  settings.tare_time = 0.2;
+  cfmpc::ProprioceptiveContactEstimator estimator(m, settings);
+  // Stage c: the readings under the first c pushes.
+  std::vector<Eigen::VectorXd> torques{free_torque};
+  std::vector<cfmpc::Vector6d, Eigen::aligned_allocator<cfmpc::Vector6d>> wrenches{free_wrench};
+  const std::pair<int, size_t> pushes[] = {{7, 0}, {second_link, 137}};
+  for (int c = 0; c < contacts; ++c) {
+    const NormalPush p = normalPush(estimator.localizer(), data, pushes[c].first, pushes[c].second);
+    torques.push_back(torques.back() - p.torque);
+    cfmpc::Vector6d w = wrenches.back();
+    w.head<3>() += p.force;
+    w.tail<3>() += p.point.cross(p.force);
+    wrenches.push_back(w);
+  }
+  const double period = settings.observer.sample_period;
+  long sample = 0;
+  const auto readings = [&](size_t stage) {
+    const cfmpc::Vector6d* wrench = base_sensor ? &wrenches[stage] : nullptr;
+    return cfmpc::ArmSensorReadings{period * static_cast<double>(sample++), q, v, torques[stage], wrench};
+  };
+  // The pushes come one at a time, 200 samples apart: the filter looks for a second contact once the
+  // first has settled, and the noise-free pair on links 7 and 5, met at once, is reported as one.
+  const long tare_samples = std::lround(settings.tare_time / period) + 1;
+  while (sample < tare_samples) estimator.update(readings(0));
+  for (size_t stage = 1; stage <= static_cast<size_t>(contacts); ++stage)
+    for (int k = 0; k < 200; ++k) estimator.update(readings(stage));
+  for (int k = 0; k < 400; ++k) estimator.update(readings(static_cast<size_t>(contacts)));
+  if (!estimator.tared() || static_cast<int>(estimator.contacts().size()) != contacts) {
+    state.SkipWithError(("after the tare and the warm-up the estimator reports " +
+                         std::to_string(estimator.contacts().size()) + " contacts, not " + std::to_string(contacts))
+                            .c_str());
+    return;
+  }
+  std::vector<double> call_us;
+  call_us.reserve(static_cast<size_t>(state.max_iterations));
+  size_t reported = 0;
+  for (auto _ : state) {
+    const cfmpc::ArmSensorReadings r = readings(static_cast<size_t>(contacts));
+    const auto start = std::chrono::steady_clock::now();
+    const cfmpc::Span<cfmpc::ContactFeedback> found = estimator.update(r);
+    const auto stop = std::chrono::steady_clock::now();
+    call_us.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
+    reported += found.size();
+    benchmark::DoNotOptimize(found.begin());
+    benchmark::ClobberMemory();
+  }
+  perCallCounters(state, call_us);
+  state.counters["contacts"] = call_us.empty() ? 0.0 : static_cast<double>(reported) / static_cast<double>(call_us.size());
+}
+
 using cfmpc::bench::contactCounts;
 using cfmpc::bench::statistics;
 
 BENCHMARK_CAPTURE(BM_ContactParticleFilterUpdate, refined, true)->Apply(contactCounts);
 BENCHMARK_CAPTURE(BM_ContactParticleFilterUpdate, best_particle, false)->Apply(contactCounts);
 BENCHMARK(BM_MomentumObserverUpdate)->Apply(statistics);
+// The second push: on link 3 (the filter's pair; found on links 7 and 3) with the base sensor; on
+// link 5 with the joint torques alone, which report the pair on links 7 and 3 as one contact on
+// link 7 (a normal push on link 3 loads joints 1 and 2 only); and on link 5 with the base sensor, to
+// weigh its rows on the same pair (both find that pair on links 7 and 6: the point is on link 5's
+// distal sphere, inside link 6's).
+BENCHMARK_CAPTURE(BM_ProprioceptiveContactEstimatorUpdate, base_sensor, true, 3)->Apply(contactCounts);
+BENCHMARK_CAPTURE(BM_ProprioceptiveContactEstimatorUpdate, joint_torques, false, 5)->Apply(contactCounts);
+BENCHMARK_CAPTURE(BM_ProprioceptiveContactEstimatorUpdate, base_sensor_link5, true, 5)->ArgName("contacts")->Arg(2)->Apply(statistics);
 BENCHMARK(BM_DisturbanceEstimatorUpdate)->Iterations(20000)->Apply(statistics);
 
 }  // namespace

@@ -21,3 +21,8 @@ cfmpc_add_example(02_mpc_loop)
 cfmpc_add_example(03_real_time_runner)
 target_link_libraries(cfmpc_example_03_real_time_runner PRIVATE cfmpc::scenario)
 target_compile_definitions(cfmpc_example_03_real_time_runner PRIVATE CFMPC_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+
+# A robot's 1 kHz loop on its own sensors, against a robot interface; simulated_robot.cpp is the
+# stand-in driver (the simulator with noisy sensors) that a lab replaces with its robot's.
+cfmpc_add_example(04_robot_loop)
+target_sources(cfmpc_example_04_robot_loop PRIVATE simulated_robot.cpp)

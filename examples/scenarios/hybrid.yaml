@@ -140,6 +140,7 @@ feedback:
   # its contact is the tool's: a new contact elsewhere pays 10 (χ²).
   proprioceptive:
     link_penalty: [10, 10, 10, 10, 10, 10, 0]
+    base_sensor: false            # true: the base force/torque sensor besides (the paper's setup)
 
 plant:
   sub_steps: 10

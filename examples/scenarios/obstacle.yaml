@@ -96,6 +96,12 @@ disturbance:
 feedback:
   mode: estimator               # MCP-EP's published rates, latency and noise (the channel's defaults)
   seed: 1
+  # With mode: proprioceptive (--set feedback.mode=proprioceptive) the feedback is estimated from the
+  # arm's own sensors; base_sensor: true adds the force/torque sensor under the base (the paper's
+  # setup) to the joint torques, which alone cannot size this push (README.md, "Feedback from the
+  # arm's own sensors").
+  proprioceptive:
+    base_sensor: false
 
 plant:
   sub_steps: 10                 # 0.1 ms

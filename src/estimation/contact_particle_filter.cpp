@@ -84,6 +84,9 @@ ContactParticleFilter::ContactParticleFilter(const Model& model, const ContactPa
   sigma_ = Eigen::VectorXd::Constant(n, s.residual_noise);
   inverse_sigma_ = sigma_.cwiseInverse();
   columns_ = Eigen::MatrixXd::Zero(n, columns);
+  base_columns_ = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, columns);
+  joint_column_ = Eigen::VectorXd::Zero(n);
+  joint_rows_ = Eigen::Matrix<double, Eigen::Dynamic, 5>::Zero(n, 5);
   gram_ = Eigen::MatrixXd::Zero(columns, columns);
   correlation_ = Eigen::VectorXd::Zero(columns);
   residual_ = Eigen::VectorXd::Zero(n);
@@ -127,14 +130,31 @@ double ContactParticleFilter::fit(const Candidate* candidates, int count, int fi
                                       ? (S.head<3>().dot(d) + S.tail<3>().dot(moment)) * inverse_sigma_(k - 1)
                                       : 0.0;
       }
+      if (coupling_ != nullptr) {
+        for (int k = 1; k <= n; ++k) {
+          const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
+          joint_column_(k - 1) = k <= c.link ? S.head<3>().dot(d) + S.tail<3>().dot(moment) : 0.0;
+        }
+        base_columns_.col(column).head<3>() = d;
+        base_columns_.col(column).tail<3>() = moment;
+        base_columns_.col(column).noalias() -= *coupling_ * joint_column_;
+        base_columns_.col(column).array() *= inverse_wrench_sigma_.array();
+      }
     }
   }
+  // The base feels every contact: a fit on the outer joints alone leaves its rows out.
+  const bool base = coupling_ != nullptr && first_joint == 1;
   const double prior = 1.0 / (settings_.force_prior * settings_.force_prior);
   for (int a = 0; a < m; ++a) {
     correlation_(a) = columns_.col(a).dot(torque_);
     for (int b = a; b < m; ++b) gram_(a, b) = gram_(b, a) = columns_.col(a).dot(columns_.col(b));
     gram_(a, a) += prior;
   }
+  if (base)
+    for (int a = 0; a < m; ++a) {
+      correlation_(a) += base_columns_.col(a).dot(wrench_);
+      for (int b = a; b < m; ++b) gram_(b, a) = gram_(a, b) += base_columns_.col(a).dot(base_columns_.col(b));
+    }
   const Eigen::VectorXd& x = nnls_.solve(gram_, correlation_, m);
   residual_ = torque_;
   residual_.head(first_joint - 1).setZero();
@@ -143,12 +163,17 @@ double ContactParticleFilter::fit(const Candidate* candidates, int count, int fi
     residual_ -= x(a) * columns_.col(a);
     force_cost += prior * x(a) * x(a);
   }
+  base_residual_.setZero();
+  if (base) {
+    base_residual_ = wrench_;
+    for (int a = 0; a < m; ++a) base_residual_ -= x(a) * base_columns_.col(a);
+  }
   for (int i = 0; i < count; ++i) {
     Eigen::Vector3d& f = fitted_forces_[static_cast<size_t>(i)];
     f.setZero();
     for (int e = 0; e < edges_; ++e) f += x(i * edges_ + e) * edge_directions_[static_cast<size_t>(i * edges_ + e)];
   }
-  return residual_.squaredNorm() + force_cost;
+  return residual_.squaredNorm() + (base ? base_residual_.squaredNorm() : 0.0) + force_cost;
 }
 
 void ContactParticleFilter::refinePoints(int count) {
@@ -175,6 +200,27 @@ void ContactParticleFilter::refinePoints(int count) {
       row *= inverse_sigma_(k - 1);
       normal.noalias() += row * row.transpose();
       gradient.noalias() += row * residual_(k - 1);
+    }
+    if (coupling_ != nullptr) {
+      // The base reads f and r × f, less P Jᵀf: ∂/∂δ = (0; t × f) − P ∂τ/∂δ, ∂/∂Δf = (d; r × d) − P ∂τ/∂Δf.
+      joint_rows_.setZero();
+      for (int k = 1; k <= c.link; ++k) {
+        const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
+        const Eigen::Vector3d omega = S.tail<3>(), lever = f.cross(omega), arm = S.head<3>() + omega.cross(c.point);
+        joint_rows_.row(k - 1) << lever.dot(t1), lever.dot(t2), arm.dot(c.inward), arm.dot(t1), arm.dot(t2);
+      }
+      Eigen::Matrix<double, 6, 5> rows;
+      rows.col(0) << Eigen::Vector3d::Zero(), t1.cross(f);
+      rows.col(1) << Eigen::Vector3d::Zero(), t2.cross(f);
+      rows.col(2) << c.inward, c.point.cross(c.inward);
+      rows.col(3) << t1, c.point.cross(t1);
+      rows.col(4) << t2, c.point.cross(t2);
+      rows.noalias() -= *coupling_ * joint_rows_;
+      for (int a = 0; a < 6; ++a) {
+        const Eigen::Matrix<double, 5, 1> row = rows.row(a).transpose() * inverse_wrench_sigma_(a);
+        normal.noalias() += row * row.transpose();
+        gradient.noalias() += row * base_residual_(a);
+      }
     }
     normal.diagonal().head<2>().array() += point_prior;
     normal.diagonal().tail<3>().array() += force_prior;
@@ -207,6 +253,26 @@ void ContactParticleFilter::smoothPoints(int count, double forgetting) {
     c.point = placement.act(t.reported);
   }
   residual_cost_ = fit(others_.data(), count);
+}
+
+int ContactParticleFilter::drawExploration() {
+  int drawn = 0;
+  for (int link = 1; link <= data_.n; ++link) {
+    const LinkSurface& surface = surfaces_[static_cast<size_t>(link)];
+    if (surface.empty()) continue;
+    std::uniform_int_distribution<size_t> pick(0, surface.samples().size() - 1);
+    for (int e = 0; e < settings_.exploration_particles_per_link; ++e) {
+      const SurfacePoint& sample = surface.samples()[pick(random_)];
+      exploration_surface_[static_cast<size_t>(drawn)] = sample;
+      exploration_[static_cast<size_t>(drawn)] = candidateOf(link, sample);
+      ++drawn;
+    }
+  }
+  return drawn;
+}
+
+double ContactParticleFilter::linkPenalty(int link) const {
+  return settings_.link_penalty.size() != 0 ? settings_.link_penalty(link - 1) : 0.0;
 }
 
 bool ContactParticleFilter::linkTracked(int link, int except) const {
@@ -310,13 +376,37 @@ void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
 void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
                                    const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed,
                                    const Eigen::Ref<const Eigen::VectorXd>& residual_sigma) noexcept {
+  run(q, external_torque, elapsed, residual_sigma, nullptr);
+}
+
+void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                   const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed,
+                                   const Eigen::Ref<const Eigen::VectorXd>& residual_sigma,
+                                   const BaseWrenchRows& base) noexcept {
+  run(q, external_torque, elapsed, residual_sigma, &base);
+}
+
+void ContactParticleFilter::run(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& external_torque, double elapsed,
+                                const Eigen::Ref<const Eigen::VectorXd>& residual_sigma,
+                                const BaseWrenchRows* base) noexcept {
   if (!q.allFinite() || !external_torque.allFinite() || !std::isfinite(elapsed) || !residual_sigma.allFinite() ||
       !(residual_sigma.array() > 0.0).all())
+    return;
+  if (base != nullptr && (base->joint_coupling.cols() != external_torque.size() || !base->wrench.allFinite() ||
+                         !base->joint_coupling.allFinite() || !base->sigma.allFinite() || !(base->sigma.array() > 0.0).all()))
     return;
   forwardKinematics(model_, data_, q);
   inverse_sigma_ = residual_sigma.cwiseInverse();
   torque_ = external_torque.cwiseProduct(inverse_sigma_);
   free_cost_ = torque_.squaredNorm();
+  coupling_ = base != nullptr ? &base->joint_coupling : nullptr;
+  if (base != nullptr) {
+    inverse_wrench_sigma_ = base->sigma.cwiseInverse();
+    wrench_.noalias() = base->wrench - base->joint_coupling * external_torque;
+    wrench_.array() *= inverse_wrench_sigma_.array();
+    free_cost_ += wrench_.squaredNorm();
+  }
   const double forgetting = std::exp(-std::max(elapsed, 0.0) / settings_.memory);
 
   for (size_t i = 0; i < tracks_.size(); ++i)
@@ -327,23 +417,57 @@ void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   int count = gatherOthers(-1);
   double cost = count > 0 ? fit(others_.data(), count) : free_cost_;
 
-  // Drop the contact that explains least, while one explains less than removal_gain.
+  // Drop the contact that explains least, while one explains less than removal_gain. A set's cost
+  // counts its links' penalties (what the task knows of where contacts are, as for a new one): of
+  // two contacts on one line of action (the tool's axial push and the wrist it passes through) the
+  // one the task does not expect goes.
   while (count > 0) {
     int weakest = -1;
-    double weakest_cost = 0.0;
+    double weakest_cost = 0.0, weakest_prior = 0.0;
     for (size_t i = 0; i < tracks_.size(); ++i) {
       if (!tracks_[i].active) continue;
       const int rest = gatherOthers(static_cast<int>(i));
       const double without = rest > 0 ? fit(others_.data(), rest) : free_cost_;
-      if (without - cost < settings_.removal_gain && (weakest < 0 || without < weakest_cost)) {
+      const double penalty = linkPenalty(tracks_[i].link), prior = without - penalty;
+      if (without - cost - penalty < settings_.removal_gain && (weakest < 0 || prior < weakest_prior)) {
         weakest = static_cast<int>(i);
         weakest_cost = without;
+        weakest_prior = prior;
       }
     }
     if (weakest < 0) break;
     tracks_[static_cast<size_t>(weakest)].active = false;
     count = gatherOthers(-1);
     cost = weakest_cost;
+  }
+
+  // One contact in place of all the tracked ones, where it explains at least as well (penalties
+  // counted): contacts that each explain part of one push (a push first seen on a link beside its
+  // own, the rest of it made up by a contact elsewhere), which dropping one at a time never undoes.
+  // Within removal_gain would be the removal's rule, but it merges two true contacts that one
+  // explains nearly as well, and the detection then splits them again.
+  bool settled_all = true;
+  for (const Track& t : tracks_) settled_all = settled_all && (!t.active || t.age >= settings_.settle_time);
+  if (count >= 2 && settled_all) {
+    const int drawn = drawExploration();
+    double tracked_penalty = 0.0;
+    for (const Track& t : tracks_) tracked_penalty += t.active ? linkPenalty(t.link) : 0.0;
+    double best = cost;
+    int chosen = -1;
+    for (int e = 0; e < drawn; ++e) {
+      const double trial = fit(&exploration_[static_cast<size_t>(e)], 1) + linkPenalty(exploration_[static_cast<size_t>(e)].link) -
+                           tracked_penalty;
+      if (trial < best) {
+        best = trial;
+        chosen = e;
+      }
+    }
+    if (chosen >= 0) {
+      for (Track& t : tracks_) t.active = false;
+      startTrack(0, exploration_[static_cast<size_t>(chosen)].link, exploration_surface_[static_cast<size_t>(chosen)]);
+      count = gatherOthers(-1);
+      cost = fit(others_.data(), count);
+    }
   }
 
   // Look for a contact the tracked ones do not explain: one more, or one in place of a tracked one.
@@ -354,18 +478,7 @@ void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
     // by a force through two or more axes, which is rare: it pays distal_link_penalty per link.
     // The new contact must make the torque the other contacts of its hypothesis leave (below).
     const int n = data_.n;
-    int drawn = 0;
-    for (int link = 1; link <= n; ++link) {
-      const LinkSurface& surface = surfaces_[static_cast<size_t>(link)];
-      if (surface.empty()) continue;
-      std::uniform_int_distribution<size_t> pick(0, surface.samples().size() - 1);
-      for (int e = 0; e < settings_.exploration_particles_per_link; ++e) {
-        const SurfacePoint& sample = surface.samples()[pick(random_)];
-        exploration_surface_[static_cast<size_t>(drawn)] = sample;
-        exploration_[static_cast<size_t>(drawn)] = candidateOf(link, sample);
-        ++drawn;
-      }
-    }
+    const int drawn = drawExploration();
     // Hypotheses: the tracked contacts with one more (when there is room and every tracked contact
     // has settled: a contact still converging would otherwise call up a second to make up its
     // error), or with tracked contact `replaced` swapped for another.
@@ -406,8 +519,9 @@ void ContactParticleFilter::update(const Eigen::Ref<const Eigen::VectorXd>& q,
           }
           others_[0] = candidateOf(t.link, t.particles[static_cast<size_t>(moved)].surface);
         }
-        const double penalty = settings_.distal_link_penalty * std::max(0, link - last - 1) +
-                               (settings_.link_penalty.size() ? settings_.link_penalty(link - 1) : 0.0);
+        // The replaced contact's penalty is the hypothesis's no more.
+        const double penalty = settings_.distal_link_penalty * std::max(0, link - last - 1) + linkPenalty(link) -
+                               (replaced >= 0 ? linkPenalty(tracks_[static_cast<size_t>(replaced)].link) : 0.0);
         for (int e = 0; e < drawn; ++e) {
           const Candidate& c = exploration_[static_cast<size_t>(e)];
           if (c.link != link) continue;

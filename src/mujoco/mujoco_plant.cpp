@@ -236,6 +236,7 @@ struct MujocoPlant::State {
 
   std::vector<int> qpos_address, dof_address;  // per joint (nv)
   std::vector<int> body_of_link;               // n+1
+  int root_body = 0;                           // the robot's body under the world: its subtree is the whole robot
   std::vector<int> link_of_body;               // nbody: the link a body is welded to, 0 for the base and world
   std::vector<int> source_of_geom;             // ngeom: obstacle index, −1 − h for hand h, kNoSource otherwise
   std::vector<int> hand_mocap;                 // per hand, its mocap index
@@ -250,6 +251,7 @@ struct MujocoPlant::State {
   int sources = 0;
   Eigen::VectorXd saved_qpos, saved_qvel;  // the period's start, restored if a step fails
   Eigen::VectorXd joint_q;                 // nq, scratch: MuJoCo's qpos in cfmpc's joint order
+  Eigen::VectorXd step_qvel;               // MuJoCo's nv, the sub-step's start velocity (addBaseWrench)
   double saved_time = 0.0;
 
   void placeHands(double t);
@@ -259,6 +261,7 @@ struct MujocoPlant::State {
   void publish();
   bool stateIsFinite() const;
   void addJointTorque(double weight);
+  void addBaseWrench(double weight);
   // MuJoCo's qpos in cfmpc's joint order.
   void readJointPositions(Eigen::VectorXd& q) const {
     for (int i = 0; i < model.nq(); ++i) q(i) = d->qpos[qpos_address[static_cast<size_t>(i)]];
@@ -296,6 +299,26 @@ void MujocoPlant::State::addJointTorque(double weight) {
         if (dof_address[static_cast<size_t>(i)] == dof) report.joint_torque(i) += weight * coefficient * d->efc_force[row];
     }
   }
+}
+
+// What a force/torque sensor between the mount and the base reads over the step just taken. mj_step
+// leaves that step's kinematics, contacts, constraint forces and qacc, but qvel already advanced;
+// mj_rnePostConstraint reads qvel (for the velocity-product accelerations), so it runs on the step's
+// start velocity, and the new one is put back. The root body's cfrc_int is then the wrench the world
+// exerts on the robot, as (torque; force) about that root's subtree centre of mass in world axes;
+// the sensor reads its opposite, moved to the world origin (cfmpc's link 0 frame: MuJoCo places the
+// URDF's root link there). Added to report.base_wrench with `weight`.
+void MujocoPlant::State::addBaseWrench(double weight) {
+  Eigen::Map<Eigen::VectorXd> qvel(d->qvel, m->nv);
+  qvel.swap(step_qvel);
+  mj_rnePostConstraint(m.get(), d.get());
+  qvel.swap(step_qvel);
+  const mjtNum* on_robot = d->cfrc_int + 6 * root_body;
+  const Eigen::Vector3d torque(on_robot[0], on_robot[1], on_robot[2]), force(on_robot[3], on_robot[4], on_robot[5]);
+  const Eigen::Vector3d center(d->subtree_com[3 * root_body], d->subtree_com[3 * root_body + 1],
+                               d->subtree_com[3 * root_body + 2]);
+  report.base_wrench.head<3>() -= weight * force;
+  report.base_wrench.tail<3>() -= weight * (torque + center.cross(force));
 }
 
 void MujocoPlant::State::placeHands(double t) {
@@ -444,7 +467,7 @@ void MujocoPlant::State::publish() {
   result.time = d->time;
   readJointPositions(result.q);
   for (int i = 0; i < model.nv(); ++i) result.v(i) = d->qvel[dof_address[static_cast<size_t>(i)]];
-  channel.update(d->time, result.contacts, JointSensing{result.q, result.v, report.joint_torque});
+  channel.update(d->time, result.contacts, JointSensing{result.q, result.v, report.joint_torque, &report.base_wrench});
   result.feedback = channel.feedback();
   result.report = &report;
 }
@@ -501,6 +524,7 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
     if (b < 0) throw std::invalid_argument("MujocoPlant: MuJoCo's model has no body '" + model.link(k).name + "'");
     s.body_of_link[static_cast<size_t>(k)] = b;
   }
+  s.root_body = m->body_rootid[s.body_of_link[1]];
   s.link_of_body.assign(static_cast<size_t>(m->nbody), 0);
   for (int b = 1; b < m->nbody; ++b)
     for (int a = b; a > 0; a = m->body_parentid[a]) {
@@ -552,6 +576,7 @@ MujocoPlant::MujocoPlant(const Model& model, const std::string& urdf_path, Envir
   s.saved_qpos = Eigen::VectorXd::Zero(m->nq);
   s.saved_qvel = Eigen::VectorXd::Zero(m->nv);
   s.joint_q = Eigen::VectorXd::Zero(n);
+  s.step_qvel = Eigen::VectorXd::Zero(m->nv);
   s.result.q = Eigen::VectorXd::Zero(n);
   s.result.v = Eigen::VectorXd::Zero(n);
   s.report.applied_torque = Eigen::VectorXd::Zero(n);
@@ -584,6 +609,7 @@ void MujocoPlant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen:
   s.report.status = PlantStatus::Ok;
   s.report.applied_torque.setZero();
   s.report.joint_torque.setZero();
+  s.report.base_wrench.setZero();
   s.channel.reset(time);
   s.report.torque_clamped.setConstant(false);
   s.report.beyond_limit.setConstant(false);
@@ -612,11 +638,14 @@ const PlantStep& MujocoPlant::step(const Eigen::Ref<const Eigen::VectorXd>& comm
 
   bool failed = false;
   s.report.joint_torque.setZero();
+  s.report.base_wrench.setZero();
   for (int k = 0; k < s.settings.plant.sub_steps && !failed; ++k) {
     s.placeHands(d->time);
     for (int i = 0; i < n; ++i) d->qfrc_applied[s.dof_address[static_cast<size_t>(i)]] = s.report.applied_torque(i);
+    for (int i = 0; i < m->nv; ++i) s.step_qvel(i) = d->qvel[i];
     mj_step(m, d);
     s.addJointTorque(1.0 / s.settings.plant.sub_steps);
+    s.addBaseWrench(1.0 / s.settings.plant.sub_steps);
     failed = !s.stateIsFinite() || s.badWarnings() != bad_before;
     for (int i = 0; i < n; ++i) {
       const double qi = d->qpos[s.qpos_address[static_cast<size_t>(i)]];

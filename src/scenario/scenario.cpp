@@ -348,7 +348,8 @@ void readProprioceptive(const Field& f, int n, double control_period, Propriocep
   f.expectMap({"observer_gain", "rate", "latency", "position_noise", "velocity_noise", "torque_noise", "max_contacts",
                "particles_per_contact", "exploration_particles_per_link", "friction_coefficient", "residual_floor",
                "detection_threshold", "new_contact_gain", "removal_gain", "force_prior", "distal_link_penalty", "link_penalty",
-               "point_refinement", "point_memory", "memory", "settle_time", "tare_time"});
+               "point_refinement", "point_memory", "memory", "settle_time", "tare_time", "base_sensor", "base_force_noise",
+               "base_moment_noise", "base_force_floor", "base_moment_floor", "base_force_offset", "base_moment_offset"});
   ContactParticleFilterSettings& l = p.localizer;
   if (f.has("observer_gain")) {
     p.observer.gain = f["observer_gain"].positive(" 1/s");
@@ -368,6 +369,13 @@ void readProprioceptive(const Field& f, int n, double control_period, Propriocep
   if (f.has("position_noise")) p.position_noise = f["position_noise"].nonNegative(" rad");
   if (f.has("velocity_noise")) p.velocity_noise = f["velocity_noise"].nonNegative(" rad/s");
   if (f.has("torque_noise")) p.torque_noise = f["torque_noise"].nonNegative(" N m");
+  if (f.has("base_sensor")) p.base_sensor = f["base_sensor"].boolean();
+  if (f.has("base_force_noise")) p.base_force_noise = f["base_force_noise"].nonNegative(" N");
+  if (f.has("base_moment_noise")) p.base_moment_noise = f["base_moment_noise"].nonNegative(" N m");
+  if (f.has("base_force_floor")) p.base_force_floor = f["base_force_floor"].nonNegative(" N");
+  if (f.has("base_moment_floor")) p.base_moment_floor = f["base_moment_floor"].nonNegative(" N m");
+  if (f.has("base_force_offset")) p.base_force_offset = f["base_force_offset"].nonNegative(" N");
+  if (f.has("base_moment_offset")) p.base_moment_offset = f["base_moment_offset"].nonNegative(" N m");
   if (f.has("max_contacts")) l.max_contacts = f["max_contacts"].integerIn(1, 7);
   if (f.has("particles_per_contact")) l.particles_per_contact = f["particles_per_contact"].integerIn(2, 100000);
   if (f.has("exploration_particles_per_link"))

@@ -51,33 +51,24 @@ ContactFeedbackChannel::ContactFeedbackChannel(int n, const ContactFeedbackChann
     if (!(std::isfinite(p.residual_floor) && p.residual_floor >= 0.0)) fail("residual_floor", p.residual_floor, "finite and >= 0 N m");
     if (p.residual_floor == 0.0 && p.velocity_noise == 0.0 && p.torque_noise == 0.0)
       fail("residual_floor", 0.0, "> 0 N m when the sensors have no noise (the residual's σ would be 0)");
-    MomentumObserverSettings observer = p.observer;
-    observer.sample_period = settings_.update_period;
-    // A load-data determination's estimate, where its torque is significant at one of its poses, is
-    // the observer's model: the payload's inertia as well as its weight, the same model the
-    // controller is handed (the tare then has only the remaining offset to take).
-    Model observed = *model;
-    bool calibrated = false;
-    if (!p.gravity.links.empty() && !p.gravity.calibration.empty()) {
-      GravityParameterEstimator calibration(*model, p.gravity);
-      for (const GravitySample& sample : p.gravity.calibration) calibrated |= calibration.significantAt(sample.q, 3.0);
-      if (calibrated) setIdentifiedInertias(*model, p.gravity, calibration.parameters(), observed);
+    if (p.base_sensor) {
+      if (!(std::isfinite(p.base_force_noise) && p.base_force_noise >= 0.0)) fail("base_force_noise", p.base_force_noise, "finite and >= 0 N");
+      if (!(std::isfinite(p.base_moment_noise) && p.base_moment_noise >= 0.0)) fail("base_moment_noise", p.base_moment_noise, "finite and >= 0 N m");
+      if (!(std::isfinite(p.base_force_offset) && p.base_force_offset >= 0.0)) fail("base_force_offset", p.base_force_offset, "finite and >= 0 N");
+      if (!(std::isfinite(p.base_moment_offset) && p.base_moment_offset >= 0.0))
+        fail("base_moment_offset", p.base_moment_offset, "finite and >= 0 N m");
     }
-    observer_ = std::make_unique<MomentumObserver>(observed, observer);
-    // After the observer, which has checked its gain.
+    ProprioceptiveContactEstimatorSettings estimator = p;
+    estimator.observer.sample_period = settings_.update_period;
+    // The tare's bound, before the estimator's own check, in this struct's names.
+    MomentumObserver check(*model, estimator.observer);
     const double shortest = p.observerSettleTime() + settings_.update_period;
     if (!(std::isfinite(p.tare_time) && (p.tare_time == 0.0 || p.tare_time >= shortest)))
       fail("tare_time", p.tare_time, ("0 or >= 5/observer.gain + one update period = " + std::to_string(shortest) + " s").c_str());
-    localizer_ = std::make_unique<ContactParticleFilter>(*model, p.localizer);
+    estimator_ = std::make_unique<ProprioceptiveContactEstimator>(*model, estimator);
     sensed_q_ = Eigen::VectorXd::Zero(model->nq());
     sensed_v_ = Eigen::VectorXd::Zero(model->nv());
     sensed_torque_ = Eigen::VectorXd::Zero(model->nv());
-    residual_sigma_ = Eigen::VectorXd::Zero(model->nv());
-    tare_ = corrected_ = Eigen::VectorXd::Zero(model->nv());
-    if (!p.gravity.links.empty() && p.gravity.calibration.empty())
-      gravity_ = std::make_unique<GravityParameterEstimator>(*model, p.gravity);
-    tare_q_ = Eigen::VectorXd::Zero(model->nq());
-    gravity_at_tare_ = gravity_error_ = Eigen::VectorXd::Zero(model->nv());
   }
   const auto slots = [&](Sample& s) { s.contacts.assign(static_cast<size_t>(n), ContactFeedback{}); };
   slots(truth_);
@@ -104,35 +95,18 @@ void ContactFeedbackChannel::reset(double time) {
   deliveries_ = 0;
   random_.seed(settings_.seed);
   normal_.reset();
-  sensing_ = false;
-  last_estimate_ = time;
-  if (localizer_) localizer_->reset();
+  if (estimator_) {
+    estimator_->reset();
+    const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
+    offset_random_.seed(settings_.seed ^ 0x9e3779b97f4a7c15ULL);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    for (int a = 0; a < 6; ++a) base_offset_(a) = (a < 3 ? p.base_force_offset : p.base_moment_offset) * unit(offset_random_);
+  }
 }
 
 void ContactFeedbackChannel::estimate(Sample& sample, double tick) {
   sample.count = 0;
-  if (!sensing_ || !tared_) {
-    last_estimate_ = tick;
-    return;
-  }
-  // σ of the residual per joint (see ProprioceptiveFeedbackSettings): velocity noise through K_O M
-  // (a differenced white noise through the lag a = 1 − K_O Δ: variance 2/(1 + a) of the input's),
-  // torque noise through the lag, and the floor in quadrature; M is the observer's at the latest
-  // sensed q, the one the localizer runs on.
-  const ProprioceptiveFeedbackSettings& p = settings_.proprioceptive;
-  const double gain = observer_->settings().gain, step = gain * observer_->settings().sample_period;
-  const Eigen::MatrixXd& inertia = observer_->inertia();
-  for (Eigen::Index i = 0; i < residual_sigma_.size(); ++i) {
-    const double velocity = gain * p.velocity_noise * inertia.row(i).norm();
-    residual_sigma_(i) = std::sqrt(velocity * velocity * 2.0 / (2.0 - step) +
-                                   p.torque_noise * p.torque_noise * step / (2.0 - step) +
-                                   p.residual_floor * p.residual_floor);
-  }
-  corrected_ = observer_->residual() - tare_;
-  if (gravity_significant_) corrected_ += gravity_->gravityError(sensed_q_) - gravity_at_tare_;
-  localizer_->update(sensed_q_, corrected_, tick - last_estimate_, residual_sigma_);
-  last_estimate_ = tick;
-  for (const ContactFeedback& c : localizer_->contacts())
+  for (const ContactFeedback& c : estimator_->localize(tick))
     if (sample.count < n_) sample.contacts[static_cast<size_t>(sample.count++)] = c;
 }
 
@@ -220,41 +194,13 @@ void ContactFeedbackChannel::sense(double time, const JointSensing& joints) {
     sensed_v_(i) = joints.v(i) + p.velocity_noise * normal_(random_);
     sensed_torque_(i) = joints.joint_torque(i) + p.torque_noise * normal_(random_);
   }
-  if (!sensed_q_.allFinite() || !sensed_v_.allFinite()) return;  // a plant fault: keep the observer as it was
-  if (sensing_) {
-    observer_->update(sensed_q_, sensed_v_, sensed_torque_);
-  } else {
-    observer_->reset(sensed_q_, sensed_v_);  // sizes and values checked: it cannot throw here
-    sensing_ = true;
-    sensing_since_ = time;
-    tare_.setZero();
-    tare_q_.setZero();
-    gravity_at_tare_.setZero();
-    if (gravity_) gravity_->reset();
-    gravity_significant_ = false;
-    tare_samples_ = 0;
-    tared_ = p.tare_time == 0.0;
-  }
-  if (tared_) return;
-  const double since = time - sensing_since_, tolerance = 1e-9 * std::max(1.0, std::abs(time));
-  if (since >= p.observerSettleTime() - tolerance) {  // the running mean of the settled residual
-    const double samples = static_cast<double>(++tare_samples_);
-    tare_ += (observer_->residual() - tare_) / samples;
-    tare_q_ += (sensed_q_ - tare_q_) / samples;
-    if (gravity_) {
-      gravity_error_ = -observer_->residual();  // at rest: r = −(g_true − g)
-      gravity_->add(sensed_q_, gravity_error_);
-    }
-  }
-  tared_ = since >= p.tare_time - tolerance && tare_samples_ > 0;
-  if (tared_ && gravity_) {
-    // Taken out only where the tare found an error beyond 3 standard deviations, so that a model
-    // without one estimates as it does without the identification.
-    const Eigen::VectorXd& phi = gravity_->parameters();
-    const Eigen::VectorXd& sigma = gravity_->standardDeviations();
-    gravity_significant_ = (phi.array().abs() > 3.0 * sigma.array()).any();
-    gravity_at_tare_ = gravity_->gravityError(tare_q_);
-  }
+  const bool base = p.base_sensor && joints.base_wrench != nullptr;
+  if (base)
+    for (int a = 0; a < 6; ++a)
+      sensed_wrench_(a) = (*joints.base_wrench)(a) + base_offset_(a) +
+                          (a < 3 ? p.base_force_noise : p.base_moment_noise) * normal_(random_);
+  if (!sensed_q_.allFinite() || !sensed_v_.allFinite()) return;  // a plant fault: keep the observers as they were
+  estimator_->observe(ArmSensorReadings{time, sensed_q_, sensed_v_, sensed_torque_, base ? &sensed_wrench_ : nullptr});
 }
 
 }  // namespace cfmpc

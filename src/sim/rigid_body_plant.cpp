@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cfmpc/dynamics/base_wrench.hpp"
 #include "cfmpc/dynamics/crba.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
@@ -113,6 +114,7 @@ const PlantReport& RigidBodyPlant::step(const Eigen::Ref<const Eigen::VectorXd>&
   report_.torque_clamped = command.array().abs() > model_.effortLimit().array();
   report_.any_torque_clamped = report_.torque_clamped.any();
   report_.joint_torque.setZero();
+  report_.base_wrench.setZero();
   for (int s = 0; s < settings_.sub_steps; ++s) {
     // data_ holds the kinematics at (q, v) here: from reset() or the end of the previous sub-step.
     const PointForces forces = external ? external->evaluate(time_, data_) : PointForces{};
@@ -129,6 +131,7 @@ const PlantReport& RigidBodyPlant::step(const Eigen::Ref<const Eigen::VectorXd>&
       forwardKinematics(model_, data_, q_, v_);
       return report_;
     }
+    report_.base_wrench += baseWrenchAfterForwardDynamics(model_, data_) / static_cast<double>(settings_.sub_steps);
     v_ += sub_step_ * data_.ddq;
     q_ += sub_step_ * v_;  // q̇ = v: one revolute joint per degree of freedom
     time_ += sub_step_;

@@ -71,7 +71,7 @@ void Simulator::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::R
   contacts_fresh_ = true;
   contacts_time_ = time;
   channel_.reset(time);
-  channel_.update(time, contacts_.active(), JointSensing{plant_.q(), plant_.v(), plant_.report().joint_torque});
+  channel_.update(time, contacts_.active(), JointSensing{plant_.q(), plant_.v(), plant_.report().joint_torque, &plant_.report().base_wrench});
   result_.status = PlantStatus::Ok;
   publish();
 }
@@ -96,7 +96,7 @@ const PlantStep& Simulator::step(const Eigen::Ref<const Eigen::VectorXd>& comman
   contacts_.evaluate(plant_.model(), plant_.data(), environment_, hands_, plant_.time(), plant_.subStep());
   contacts_fresh_ = true;
   contacts_time_ = plant_.time();
-  channel_.update(plant_.time(), contacts_.active(), JointSensing{plant_.q(), plant_.v(), report.joint_torque});
+  channel_.update(plant_.time(), contacts_.active(), JointSensing{plant_.q(), plant_.v(), report.joint_torque, &report.base_wrench});
   publish();
   return result_;
 }

@@ -27,7 +27,9 @@
 #include <string>
 #include <vector>
 
+#include "cfmpc/dynamics/base_wrench.hpp"
 #include "cfmpc/dynamics/crba.hpp"
+#include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
@@ -40,6 +42,8 @@ namespace {
 
 using reference::kdlChainFromUrdfFile;
 using reference::kdlChainFromUrdfString;
+using reference::kdlMountedChainFromUrdfFile;
+using reference::kdlMountedChainFromUrdfString;
 using test::relativeError;
 
 constexpr double kTolerance = 1e-9;
@@ -329,6 +333,58 @@ TEST_P(AgainstKdl, InverseDynamicsWithPointForces) {
   worst.check(GetParam().name);
 }
 
+// The wrench the robot exerts on its mount (base_wrench.hpp) against KDL's inverse dynamics of the
+// same chain on a six-joint mount (kdlMountedChainFromUrdfFile, checked by
+// KdlAdapter.MountedChainAtRestClosedForm), whose mount torques at zero mount motion are the
+// opposite wrench; under random point forces, after rnea at (q, v, a) and after forwardDynamics at
+// a random τ (there at KDL's a = q̈). The root link's inertial is in both (cfmpc's link 0).
+TEST_P(AgainstKdl, BaseWrench) {
+  const Case& c = GetParam();
+  const KDL::Chain mounted = kdlMountedChainFromUrdfFile(c.urdf, c.root, c.tip);
+  constexpr unsigned kMount = 7;  // six mount joints and the root link's segment before the arm's
+  ASSERT_EQ(mounted.getNrOfSegments(), chain_.getNrOfSegments() + kMount);
+  KDL::ChainIdSolver_RNE rnea_solver(mounted, kGravity);
+  KDL::ChainFkSolverPos_recursive fk(chain_);
+  const unsigned nj = mounted.getNrOfJoints();
+  KDL::JntArray q(nj), v(nj), a(nj), torque(nj);
+  test::RandomStates random(*model_, kSeed + 4);
+  std::mt19937 rng(kSeed + 5);
+  std::uniform_int_distribution<unsigned> pick(0, chain_.getNrOfSegments() - 1);
+  Worst worst_rnea("base wrench after rnea"), worst_forward("base wrench after forwardDynamics");
+  for (int s = 0; s < kStates; ++s) {
+    const State& x = states_[s];
+    KDL::Wrenches wrenches(mounted.getNrOfSegments(), KDL::Wrench::Zero());
+    std::vector<PointForce> forces;
+    for (int f = 0; f < kForcesPerState; ++f) {
+      unsigned i = pick(rng);
+      while (locations_[i].link < 1) i = pick(rng);  // a PointForce acts on a moving link
+      const Eigen::Vector3d point_in_segment = random.vector3(0.2);
+      const Eigen::Vector3d force = random.vector3(20.0);
+      KDL::Frame segment_pose;
+      ASSERT_GE(fk.JntToCart(toKdl(x.q), segment_pose, static_cast<int>(i) + 1), 0);
+      const KDL::Vector force_in_segment = segment_pose.M.Inverse(toKdl(force));
+      wrenches[kMount + i] += KDL::Wrench(force_in_segment, toKdl(point_in_segment) * force_in_segment);
+      forces.push_back(PointForce{locations_[i].link, locations_[i].placement.act(point_in_segment), force});
+    }
+    const auto expected = [&](const Eigen::VectorXd& acceleration) {
+      SetToZero(q), SetToZero(v), SetToZero(a);
+      q.data.tail(model_->nq()) = x.q;
+      v.data.tail(model_->nv()) = x.v;
+      a.data.tail(model_->nv()) = acceleration;
+      EXPECT_GE(rnea_solver.CartToJnt(q, v, a, wrenches, torque), 0);
+      return Vector6d(-torque.data.head<6>());
+    };
+    rnea(*model_, *data_, x.q, x.v, x.a, forces);
+    worst_rnea.add(relativeError(baseWrench(*model_, *data_), expected(x.a)), s);
+    const Eigen::VectorXd tau = random.vector(20.0);
+    ASSERT_TRUE(forwardDynamics(*model_, *data_, x.q, x.v, tau, forces));
+    const Vector6d actual = baseWrenchAfterForwardDynamics(*model_, *data_);
+    worst_forward.add(relativeError(actual, expected(data_->ddq)), s);
+  }
+  worst_rnea.check(c.name);
+  worst_forward.check(c.name);
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Models, AgainstKdl,
     ::testing::Values(Case{"lwr4plus", CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_base_link", "lwr_flange"},
@@ -455,6 +511,44 @@ TEST(KdlAdapter, PrismaticJointClosedForm) {
     KDL::JntArray tau(1);
     ASSERT_GE(rnea_solver.CartToJnt(scalar(q), scalar(v), scalar(a), wrenches, tau), 0);
     EXPECT_NEAR(tau(0), body.mass * a - body.mass * u.dot(body.gravity) - u.dot(force), 1e-13);
+  }
+}
+
+// The mount adapter on the one-joint body with a root inertial added, at rest at several q: the mount
+// holds the robot up against gravity and the force λ at the body's point r, so its joints carry
+// (f; n) = −(Σ m g + λ; Σ c × m g + r × λ), about the root origin in the root frame, in the order
+// TransX, TransY, TransZ, RotX, RotY, RotZ. (In motion the momentum rate adds to it:
+// AgainstKdl.BaseWrench checks that against cfmpc.)
+TEST(KdlAdapter, MountedChainAtRestClosedForm) {
+  const OneJoint body;
+  std::string urdf = oneJointUrdf("revolute");
+  const std::string base_link = R"(<link name="base"/>)";
+  const Eigen::Vector3d root_com(0.02, -0.03, 0.04);
+  const double root_mass = 0.7;
+  urdf.replace(urdf.find(base_link), base_link.size(),
+               R"(<link name="base"><inertial><origin xyz="0.02 -0.03 0.04" rpy="0.1 0.2 0.3"/><mass value="0.7"/>)"
+               R"(<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.03"/></inertial></link>)");
+  const KDL::Chain chain = kdlMountedChainFromUrdfString(urdf, "base", "body");
+  ASSERT_EQ(chain.getNrOfJoints(), 7u);
+  KDL::ChainIdSolver_RNE rnea_solver(chain, toKdl(body.gravity));
+  const Eigen::Vector3d point_in_body(-0.1, 0.25, 0.4);
+  const Eigen::Vector3d force(3.0, -7.0, 5.0);
+  const Eigen::Vector3d joint_origin(0.1, -0.2, 0.5);
+  for (const double angle : {-2.0, -0.3, 0.0, 1.1, 2.7}) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, body.axis).toRotationMatrix() * body.R0;  // body frame
+    const Eigen::Vector3d com = joint_origin + R * body.R0.transpose() * body.com_offset;
+    const Eigen::Vector3d point = joint_origin + R * point_in_body;
+    Vector6d expected;
+    expected.head<3>() = -(root_mass + body.mass) * body.gravity - force;
+    expected.tail<3>() = -(root_com.cross(root_mass * body.gravity) + com.cross(body.mass * body.gravity) + point.cross(force));
+
+    KDL::JntArray q(7), zero(7), torque(7);
+    q(6) = angle;
+    const Eigen::Vector3d force_in_body = R.transpose() * force;
+    KDL::Wrenches wrenches(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    wrenches.back() = KDL::Wrench(toKdl(force_in_body), toKdl(point_in_body) * toKdl(force_in_body));
+    ASSERT_GE(rnea_solver.CartToJnt(q, zero, zero, wrenches, torque), 0);
+    EXPECT_LE((torque.data.head<6>() - expected).cwiseAbs().maxCoeff(), 1e-13) << "q = " << angle;
   }
 }
 

@@ -445,6 +445,47 @@ TEST(ContactParticleFilter, TheObstaclesPushOnThePlanarArmIsOneTorqueForManyForc
   std::printf("[ obstacle ] the filter names link %d, %.1f N\n", contacts[0].link, contacts[0].force.norm());
 }
 
+// The same push with the base sensor's rows: the force and its moment about the base are read
+// whole, so the size the torques leave open is found (exact data; 15 N, 5 % allowed), with the rows
+// as they are (P = 0) and less a coupling of the joint torques (P arbitrary: it changes nothing the
+// rows can tell).
+TEST(ContactParticleFilter, TheBaseSensorFindsTheObstaclesPushOnThePlanarArm) {
+  const Model& model = lwr();
+  Data data(model);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.0, -0.568, 0.0, 1.109, 0.0, -0.021, 0.0).finished();
+  forwardKinematics(model, data, q);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> uniform(-3.0, 3.0);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> coupling(6, 7);
+  for (Eigen::Index i = 0; i < coupling.size(); ++i) coupling(i) = uniform(random);
+  for (const double mu : {0.0, 0.3, -1.0}) {  // −1: μ = 0.3 with the coupling
+    const bool coupled = mu < 0.0;
+    const double friction = coupled ? 0.3 : mu;
+    ContactParticleFilter filter(model, exactSettings(friction));
+    const Eigen::Vector3d box_edge(0.2263, 0.0, 0.5442);
+    const SurfacePoint s = filter.surface(3).project(toLink(data, 3, box_edge));
+    const Eigen::Vector3d point = data.link_placement[3].act(s.point);
+    const Eigen::Vector3d force = -15.0 * (data.link_placement[3].rotation * s.outward_normal);
+    const Eigen::VectorXd tau = torqueOf(data, 3, s.point, force);
+    BaseWrenchRows base;
+    base.wrench << force, point.cross(force);
+    base.sigma = Vector6d::Constant(1e-3);
+    base.joint_coupling = coupled ? coupling : Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, 7);
+    const Eigen::VectorXd sigma = Eigen::VectorXd::Constant(7, 1e-3);
+    for (int run = 0; run < 300; ++run) filter.update(q, tau, kElapsed, sigma, base);
+    const auto contacts = filter.contacts();
+    ASSERT_EQ(contacts.size(), 1u) << "mu " << mu;
+    const double size = contacts[0].force.norm();
+    EXPECT_NEAR(size, 15.0, 0.05 * 15.0) << "mu " << mu;
+    // The line of action is read too: the reported force is the true one, and so is its moment.
+    EXPECT_LE((contacts[0].force - force).norm(), 0.05 * 15.0) << "mu " << mu;
+    EXPECT_LE((contacts[0].point.cross(contacts[0].force) - point.cross(force)).norm(), 0.05) << "mu " << mu;
+    EXPECT_LE(unexplained(data, contacts, tau).norm(), 1e-2);
+    std::printf("[ obstacle, base sensor, mu %.1f%s ] link %d, %.2f N (15 N), point %.1f mm off\n", friction,
+                coupled ? ", coupled" : "", contacts[0].link, size, 1e3 * (contacts[0].point - point).norm());
+  }
+}
+
 // (f) The hybrid scenario's constant pose (examples/scenarios/hybrid.yaml, at 36 s) on the built-in
 // plant: the flange, a little tilted, presses the wall with its rim (link 7's cylinder, radius
 // 0.04 m), 19.8 N along the tool's axis, with the channel's residual noise (σ per joint as it

@@ -2,7 +2,9 @@
 // MomentumObserver::update over accepted samples and refused (non-finite) ones; DisturbanceEstimator::
 // update with its gravity identification;
 // ContactParticleFilter::update over runs with 0, 1 and 2 tracked contacts, the runs that find a
-// contact, drop one, and refuse non-finite input.
+// contact, drop one, and refuse non-finite input; BaseWrenchObserver::update likewise; and
+// ProprioceptiveContactEstimator::observe / localize with the base sensor (and without), through the
+// tare and after it, with 0, 1 and 2 contacts and refused readings.
 
 #include <gtest/gtest.h>
 
@@ -11,14 +13,17 @@
 #include <limits>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/estimation/base_wrench_observer.hpp"
 #include "cfmpc/estimation/contact_particle_filter.hpp"
 #include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/estimation/joint_torque_feedback.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
+#include "cfmpc/estimation/proprioceptive_contact_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "support/count_allocations.hpp"
 
@@ -65,6 +70,51 @@ TEST(MomentumObserverAllocation, UpdateAllocatesNothing) {
         refused = !observer.ok();
       }
       checksum += observer.update(qs.col(k), vs.col(k), taus.col(k)).sum();
+      accepted = accepted && observer.ok();
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(refused);
+  EXPECT_TRUE(accepted);
+  EXPECT_TRUE(std::isfinite(checksum));
+#endif
+}
+
+TEST(BaseWrenchObserverAllocation, UpdateAllocatesNothing) {
+#ifdef CFMPC_TEST_NO_ALLOCATION_COUNTING
+  GTEST_SKIP() << "allocations cannot be counted in this build (see tests/CMakeLists.txt)";
+#else
+  const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
+  BaseWrenchObserver observer(model);
+  // Every input made before counting, as for the joints' observer: a sampled trajectory, a sensor
+  // reading that varies with it, and one non-finite sample.
+  const int samples = 200;
+  Eigen::MatrixXd qs(7, samples), vs(7, samples), wrenches(6, samples);
+  for (int k = 0; k < samples; ++k) {
+    const double t = 1e-3 * k;
+    for (int i = 0; i < 7; ++i) {
+      qs(i, k) = 0.3 * std::sin(3.0 * t + i);
+      vs(i, k) = 0.9 * std::cos(3.0 * t + i);
+    }
+    for (int a = 0; a < 6; ++a) wrenches(a, k) = (a == 2 ? -200.0 : 0.0) + 5.0 * std::sin(2.0 * t - a);
+  }
+  Eigen::VectorXd bad = qs.col(0);
+  bad(2) = std::numeric_limits<double>::quiet_NaN();
+  observer.reset(qs.col(0), vs.col(0));
+  Vector6d wrench;
+  long allocations = 0;
+  bool refused = false, accepted = true;
+  double checksum = 0.0;
+  {
+    test::CountAllocations counter;
+    for (int k = 1; k < samples; ++k) {
+      wrench = wrenches.col(k);
+      if (k == samples / 2) {
+        observer.update(bad, vs.col(k), wrench);
+        refused = !observer.ok();
+      }
+      checksum += observer.update(qs.col(k), vs.col(k), wrench).sum();
       accepted = accepted && observer.ok();
     }
     allocations = counter.count();
@@ -130,6 +180,102 @@ TEST(ContactParticleFilterAllocation, UpdateAllocatesNothing) {
     EXPECT_GT(seen[0], runs / 2) << "mu = " << mu;
     EXPECT_GT(seen[1], runs / 2) << "mu = " << mu;
     EXPECT_GT(seen[2], runs / 2) << "mu = " << mu;
+  }
+#endif
+}
+
+// ProprioceptiveContactEstimator::observe and localize over a whole run: the tare on the free arm at
+// rest (0.2 s), then one push (link 7), two (links 7 and 5), none again, with the estimator's noise
+// figures on the readings and refused ones among them (no base wrench, a non-finite q, a non-finite
+// wrench), with the base sensor and without. (Links 7 and 4, the filter's pair above at σ = 1e-3,
+// are seen as one contact from the joint torques alone at σ = 0.05 N m.)
+TEST(ProprioceptiveContactEstimatorAllocation, ObserveAndLocalizeAllocateNothing) {
+#ifdef CFMPC_TEST_NO_ALLOCATION_COUNTING
+  GTEST_SKIP() << "allocations cannot be counted in this build (see tests/CMakeLists.txt)";
+#else
+  const Model model = loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf");
+  Data data(model);
+  const Eigen::VectorXd q = (Eigen::VectorXd(7) << 0.3, 0.6, -0.4, -1.2, 0.5, 0.8, 0.2).finished();
+  const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
+  // At rest: τ_J = g(q) − Σ J_iᵀ f_i and W_s = W_g(q) + Σ (f_i; r_i × f_i).
+  const Eigen::VectorXd gravity = gravityTorque(model, data, q);
+  forwardKinematics(model, data, q);
+  Vector6d weight = Vector6d::Zero();
+  for (int k = 0; k < model.numLinks(); ++k) {
+    const Inertia& I = model.link(k).inertia;
+    const Eigen::Vector3d w = I.mass * model.gravity(), at = data.link_placement[static_cast<size_t>(k)].act(I.com);
+    weight.head<3>() += w;
+    weight.tail<3>() += at.cross(w);
+  }
+  for (const bool base_sensor : {true, false}) {
+    ProprioceptiveContactEstimatorSettings settings;
+    settings.base_sensor = base_sensor;
+    settings.tare_time = 0.2;
+    ProprioceptiveContactEstimator estimator(model, settings);
+    const auto pushTorque = [&](int link, size_t index) { return normalContactTorque(estimator.localizer(), data, link, index); };
+    const auto pushWrench = [&](int link, size_t index) {
+      const SurfacePoint& s = estimator.localizer().surface(link).samples().at(index);
+      const Transform& X = data.link_placement[static_cast<size_t>(link)];
+      const Eigen::Vector3d force = -10.0 * (X.rotation * s.outward_normal), point = X.act(s.point);
+      Vector6d w;
+      w << force, point.cross(force);
+      return w;
+    };
+    const Eigen::VectorXd one = pushTorque(7, 0), two = one + pushTorque(5, 137);
+    const Vector6d one_wrench = pushWrench(7, 0), two_wrench = one_wrench + pushWrench(5, 137);
+    // Every reading made before counting: the tare's and the free phase's, one push, two, free.
+    const int tare = 300, runs = 150, samples = tare + 3 * runs;
+    std::mt19937_64 random(5);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    Eigen::MatrixXd torques(7, samples), wrenches(6, samples);
+    for (int k = 0; k < samples; ++k) {
+      const int phase = k < tare ? 0 : 1 + (k - tare) / runs;
+      torques.col(k) = gravity - (phase == 1 ? one : phase == 2 ? two : Eigen::VectorXd::Zero(7));
+      wrenches.col(k) = weight + (phase == 1 ? one_wrench : phase == 2 ? two_wrench : Vector6d::Zero());
+      for (int i = 0; i < 7; ++i) torques(i, k) += settings.torque_noise * normal(random);
+      for (int a = 0; a < 6; ++a) wrenches(a, k) += (a < 3 ? settings.base_force_noise : settings.base_moment_noise) * normal(random);
+    }
+    Eigen::VectorXd bad_q = q;
+    bad_q(2) = std::numeric_limits<double>::quiet_NaN();
+    Vector6d wrench, bad_wrench = weight;
+    bad_wrench(4) = std::numeric_limits<double>::infinity();
+    const Vector6d* no_wrench = nullptr;
+    int seen[3] = {0, 0, 0}, refused = 0, accepted = 0, reported_in_tare = 0;
+    bool tared_in_count = false;
+    long allocations = 0;
+    {
+      test::CountAllocations counter;
+      for (int k = 0; k < samples; ++k) {
+        const double time = 1e-3 * k;
+        if (k == tare / 2 || k == tare + runs / 2 || k == tare + runs + runs / 2) {  // in the tare, with 1 and with 2
+          refused += !estimator.observe(ArmSensorReadings{time, bad_q, v, torques.col(k), &wrench});
+          if (base_sensor) {
+            refused += !estimator.observe(ArmSensorReadings{time, q, v, torques.col(k), &bad_wrench});
+            refused += !estimator.observe(ArmSensorReadings{time, q, v, torques.col(k), no_wrench});
+          }
+        }
+        wrench = wrenches.col(k);
+        accepted += estimator.observe(ArmSensorReadings{time, q, v, torques.col(k), base_sensor ? &wrench : no_wrench});
+        const size_t found = estimator.localize(time).size();
+        if (k < tare) {
+          reported_in_tare += !estimator.tared() && found > 0;
+          tared_in_count = tared_in_count || estimator.tared();
+        } else {
+          ++seen[std::min<size_t>(found, 2)];
+        }
+      }
+      allocations = counter.count();
+    }
+    const std::string sensors = base_sensor ? "with the base sensor" : "joint torques alone";
+    EXPECT_EQ(allocations, 0) << sensors;
+    EXPECT_TRUE(tared_in_count) << sensors;  // the tare ended inside the count
+    EXPECT_EQ(reported_in_tare, 0) << sensors;
+    EXPECT_EQ(refused, base_sensor ? 9 : 3) << sensors;
+    EXPECT_EQ(accepted, samples) << sensors;
+    // The counted runs did report 0, 1 and 2 contacts (else the count would not cover them).
+    EXPECT_GT(seen[0], runs / 2) << sensors;
+    EXPECT_GT(seen[1], runs / 2) << sensors;
+    EXPECT_GT(seen[2], runs / 2) << sensors;
   }
 #endif
 }

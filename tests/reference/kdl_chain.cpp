@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <urdf_parser/urdf_parser.h>
+#include <utility>
 #include <vector>
 
 namespace cfmpc {
@@ -80,6 +81,20 @@ KDL::Chain buildChain(const urdf::ModelInterfaceSharedPtr& model, const std::str
   return chain;
 }
 
+KDL::Chain mountedChain(const urdf::ModelInterfaceSharedPtr& model, const std::string& where,
+                        const std::string& root_link, const std::string& tip_link) {
+  const KDL::Chain arm = buildChain(model, where, root_link, tip_link);
+  KDL::Chain chain;
+  const std::pair<const char*, KDL::Joint::JointType> mount[] = {
+      {"mount_x", KDL::Joint::TransX}, {"mount_y", KDL::Joint::TransY}, {"mount_z", KDL::Joint::TransZ},
+      {"mount_rx", KDL::Joint::RotX},  {"mount_ry", KDL::Joint::RotY},  {"mount_rz", KDL::Joint::RotZ}};
+  for (const auto& [name, type] : mount) chain.addSegment(KDL::Segment(name, KDL::Joint(name, type)));
+  chain.addSegment(KDL::Segment(root_link + "_inertial", KDL::Joint(KDL::Joint::None), KDL::Frame::Identity(),
+                                toKdl(model->getLink(root_link)->inertial)));
+  chain.addChain(arm);
+  return chain;
+}
+
 }  // namespace
 
 KDL::Chain kdlChainFromUrdfFile(const std::string& path, const std::string& root_link,
@@ -90,6 +105,16 @@ KDL::Chain kdlChainFromUrdfFile(const std::string& path, const std::string& root
 KDL::Chain kdlChainFromUrdfString(const std::string& xml, const std::string& root_link,
                                   const std::string& tip_link) {
   return buildChain(urdf::parseURDF(xml), "<string>", root_link, tip_link);
+}
+
+KDL::Chain kdlMountedChainFromUrdfFile(const std::string& path, const std::string& root_link,
+                                       const std::string& tip_link) {
+  return mountedChain(urdf::parseURDFFile(path), path, root_link, tip_link);
+}
+
+KDL::Chain kdlMountedChainFromUrdfString(const std::string& xml, const std::string& root_link,
+                                         const std::string& tip_link) {
+  return mountedChain(urdf::parseURDF(xml), "<string>", root_link, tip_link);
 }
 
 }  // namespace reference

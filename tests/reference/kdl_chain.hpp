@@ -21,5 +21,16 @@ KDL::Chain kdlChainFromUrdfFile(const std::string& path, const std::string& root
 KDL::Chain kdlChainFromUrdfString(const std::string& xml, const std::string& root_link,
                                   const std::string& tip_link);
 
+// The same chain on a six-joint mount at the root link's origin: massless segments on TransX,
+// TransY, TransZ, RotX, RotY and RotZ of the root frame, then the root link's own inertial on a
+// fixed segment, then the chain. At zero position, velocity and acceleration of the six, KDL's
+// inverse dynamics gives them, in that order, the wrench the mount exerts on the robot (base link
+// included): the force along the root frame's axes and the moment about them through its origin
+// (each massless segment passes on the whole wrench).
+KDL::Chain kdlMountedChainFromUrdfFile(const std::string& path, const std::string& root_link,
+                                       const std::string& tip_link);
+KDL::Chain kdlMountedChainFromUrdfString(const std::string& xml, const std::string& root_link,
+                                         const std::string& tip_link);
+
 }  // namespace reference
 }  // namespace cfmpc

@@ -4,6 +4,12 @@ cfmpc_add_test(test_sim_contact_feedback_channel test_contact_feedback_channel.c
 cfmpc_add_test(test_sim_simulator test_simulator.cpp)
 cfmpc_add_test(test_sim_proprioceptive_feedback test_proprioceptive_feedback.cpp)
 
+# The base wrench against Orocos KDL (reference chain built from the URDF by tests/reference/kdl_chain.cpp).
+find_package(orocos_kdl REQUIRED)
+cfmpc_add_test(test_sim_plant_base_wrench test_plant_base_wrench.cpp ${PROJECT_SOURCE_DIR}/tests/reference/kdl_chain.cpp
+  LIBS ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model)
+target_include_directories(test_sim_plant_base_wrench PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+
 # Counts heap allocations by interposing malloc, which needs glibc and no sanitizer runtime.
 if(CFMPC_CAN_COUNT_ALLOCATIONS)
   cfmpc_add_test(test_sim_simulator_allocation test_simulator_allocation.cpp ${PROJECT_SOURCE_DIR}/tests/support/count_allocations.cpp

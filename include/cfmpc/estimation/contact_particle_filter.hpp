@@ -1,9 +1,10 @@
 #pragma once
-// Where the arm is touched, from its joint torques alone: a contact particle filter with
-// exploration particles (after Manuelli and Tedrake's CPF, 2016, and MCP-EP's exploration over the
-// other links). Its input is τ̂_ext, the external joint torque (momentum_observer.hpp); its output
-// is the controller's ContactFeedback (paper §II-B): per link in contact, a point on the link's
-// surface and the force there, world frame.
+// Where the arm is touched, from its joint torques and, where the arm stands on one, a force/torque
+// sensor under its base: a contact particle filter with exploration particles (after Manuelli and
+// Tedrake's CPF, 2016, and MCP-EP's exploration over the other links, Han and Kim, 2023). Its input
+// is τ̂_ext, the external joint torque (momentum_observer.hpp), and Ŵ_ext, the external wrench about
+// the base origin (base_wrench_observer.hpp); its output is the controller's ContactFeedback (paper
+// §II-B): per link in contact, a point on the link's surface and the force there, world frame.
 //
 // The model of a contact is a point force at a surface point, pushing into the link inside a
 // friction cone about the inward normal n (a 4-edge pyramid inscribed in the cone of
@@ -13,6 +14,17 @@
 // on the forces' edge coefficients α:
 //
 //   cost = min_{α ≥ 0} ‖τ̂_ext − Σ J_i(q, r_i)ᵀ f_i(α)‖² / σ² + ‖α‖² / σ_f².
+//
+// With the base sensor the fit has six rows more (BaseWrenchRows): the whole force and its moment
+// about the base, felt whatever the link, less a coupling P of the joint torques,
+//   b = Ŵ_ext − P τ̂_ext,   modelled as   Σ (f_i; r_i × f_i) − P J_iᵀ f_i,
+// each row weighed by its own σ. P changes nothing the rows can tell (τ̂_ext is fit beside them), but
+// P = A M⁻¹ takes out of them the noise they share with τ̂_ext, which a fit with one σ per row would
+// count twice: a velocity error δv shows in both observers' momenta, as M δv and A δv
+// (proprioceptive_contact_estimator.hpp). The base rows fix what the joint torques leave open where
+// few joints feel a push (a push on link 2 loads joints 1 and 2 only; on a planar arm every in-plane
+// push with one moment about joint 2 explains τ₂): the force's size and its line of action. Where
+// along that line the force acts they cannot tell either.
 //
 // Where the torques cannot tell explanations apart, priors decide. Joint torques never tell where
 // on its line of action a force acts: every point of the line where it enters the arm explains them.
@@ -31,7 +43,8 @@
 // time wins over one that fits a single sample. Exploration particles, drawn fresh each run on every
 // link without a contact, test whether one more contact, or one in place of a tracked one, would explain the residual better by more than new_contact_gain; one more
 // is looked for only once the tracked contacts have settled. A contact whose removal
-// would raise the cost by less than removal_gain is dropped.
+// would raise the cost by less than removal_gain is dropped, and several settled ones are replaced
+// by one exploration particle that alone explains at least as well.
 //
 // Inside a friction cone (μ > 0) the reported point is the best particle moved, within the
 // surface's tangent plane there, to the least-squares point of the current sample (Gauss–Newton on
@@ -76,8 +89,9 @@ struct ContactParticleFilterSettings {
   double removal_gain = 10.0;               // [χ²], a contact is dropped when it lowers the cost by less
   double force_prior = 20.0;                // [N], σ of a Gaussian prior on each force coefficient
   double distal_link_penalty = 0.0;         // [χ²], for a new contact, per link beyond the one after the last loaded joint
-  // [χ²] per moving link (nv, or empty for none), for a new contact on it: what the task knows of
-  // where contacts are (a force-controlled tool: every link but the last one pays).
+  // [χ²] per moving link (nv, or empty for none), for a contact on it (new, kept or replacing
+  // another): what the task knows of where contacts are (a force-controlled tool: every link but the
+  // last one pays).
   Eigen::VectorXd link_penalty;
   // [m], σ of a Gaussian prior on how far the reported point may leave the best particle within
   // the surface's tangent plane (0: the best particle itself).
@@ -88,6 +102,13 @@ struct ContactParticleFilterSettings {
   Eigen::Vector3d walk_steps{0.0005, 0.003, 0.015};  // [m], σ of the particles' random walks
   double reseed_fraction = 0.1;             // [-], of a contact's particles drawn anew on its link each run
   std::uint64_t seed = 1;
+};
+
+// The base sensor's rows of one run.
+struct BaseWrenchRows {
+  Vector6d wrench = Vector6d::Zero();  // Ŵ_ext: force [N]; moment [N m] about the base origin, world frame
+  Vector6d sigma = Vector6d::Ones();   // σ of each row of b = Ŵ_ext − P τ̂_ext [N; N m]
+  Eigen::Matrix<double, 6, Eigen::Dynamic> joint_coupling;  // P, 6 x nv [1; m] (zero: the wrench alone)
 };
 
 class ContactParticleFilter {
@@ -107,10 +128,14 @@ class ContactParticleFilter {
   // noise differs by an order of magnitude between a shoulder and a wrist joint.
   void update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& external_torque,
               double elapsed, const Eigen::Ref<const Eigen::VectorXd>& residual_sigma) noexcept;
+  // The same with the base sensor's rows (see above; joint_coupling 6 x nv, sigma > 0). Rows of
+  // other sizes or not finite: nothing is done.
+  void update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& external_torque,
+              double elapsed, const Eigen::Ref<const Eigen::VectorXd>& residual_sigma, const BaseWrenchRows& base) noexcept;
 
   // The contacts found at the latest run, one per link.
   Span<ContactFeedback> contacts() const { return Span<ContactFeedback>(output_.data(), static_cast<size_t>(output_count_)); }
-  double freeCost() const { return free_cost_; }          // [χ²], ‖τ̂_ext‖²/σ² (no contact)
+  double freeCost() const { return free_cost_; }          // [χ²], ‖τ̂_ext‖²/σ² (and ‖Ŵ_ext‖²/σ²): no contact
   double residualCost() const { return residual_cost_; }  // [χ²], left by the contacts found
   const ContactParticleFilterSettings& settings() const { return settings_; }
   const LinkSurface& surface(int link) const { return surfaces_.at(static_cast<size_t>(link)); }
@@ -143,6 +168,9 @@ class ContactParticleFilter {
   void updateTrack(int index, double forgetting);
   void startTrack(int index, int link, const SurfacePoint& seed);
   void resample(Track& t);
+  // One run; base null: the joint torques alone.
+  void run(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& external_torque,
+           double elapsed, const Eigen::Ref<const Eigen::VectorXd>& residual_sigma, const BaseWrenchRows* base) noexcept;
   // Moves each of the `count` contacts in others_ within its tangent plane to the least-squares
   // point of the current sample (fitted forces and residual_ updated).
   void refinePoints(int count);
@@ -151,6 +179,9 @@ class ContactParticleFilter {
   // residual_ fit again.
   void smoothPoints(int count, double forgetting);
   bool linkTracked(int link, int except = -1) const;
+  double linkPenalty(int link) const;  // [χ²], settings().link_penalty's, 0 without
+  // Fresh exploration particles on every link with a surface, into exploration_; their count.
+  int drawExploration();
   int activeCount() const;
   // Candidates of the active tracks except `except`, in track order, into others_; their count.
   int gatherOthers(int except);
@@ -172,6 +203,12 @@ class ContactParticleFilter {
   Eigen::MatrixXd gram_;               // AᵀA
   Eigen::VectorXd correlation_;        // Aᵀb
   Eigen::VectorXd residual_;           // nv
+  // The base sensor's rows, in use in this run (coupling_ not null): b/σ, A, the residual, 1/σ, P.
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>* coupling_ = nullptr;
+  Vector6d wrench_ = Vector6d::Zero(), base_residual_ = Vector6d::Zero(), inverse_wrench_sigma_ = Vector6d::Ones();
+  Eigen::Matrix<double, 6, Eigen::Dynamic> base_columns_;  // 6 x (edges·max_contacts)
+  Eigen::VectorXd joint_column_;                           // nv, Jᵀd of one column, unweighed
+  Eigen::Matrix<double, Eigen::Dynamic, 5> joint_rows_;    // nv x 5, refinePoints' joint rows, unweighed
   std::vector<Eigen::Vector3d> edge_directions_;  // edges·max_contacts, world
   std::vector<Eigen::Vector3d> fitted_forces_;    // max_contacts [N]
   NonnegativeLeastSquares nnls_;

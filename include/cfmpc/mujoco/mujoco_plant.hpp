@@ -22,6 +22,11 @@
 // the link's surface (MuJoCo's contact point is midway through the penetration); the deepest contact
 // gives the depth, its rate, the source's outward normal and the source.
 //
+// The base wrench (PlantReport::base_wrench) is MuJoCo's own Newton–Euler reaction of the world on
+// the robot's root body (mj_rnePostConstraint's cfrc_int, at each sub-step's start state with its
+// contact forces and q̈), negated and moved to the world origin. Armature is a joint-space inertia
+// in MuJoCo, with no body: it changes q̈ but carries no spatial momentum into this wrench.
+//
 // Built once, step() does not allocate (MuJoCo's arena is allocated by mj_makeData) and never throws.
 // Construction is serialized (MuJoCo's "last loaded model" is global) and throws
 // std::invalid_argument naming the bad setting, or MuJoCo's own error for a URDF it cannot load.

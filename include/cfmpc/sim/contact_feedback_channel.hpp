@@ -12,11 +12,10 @@
 // contacts on unchanged, every control period.
 //
 // Proprioceptive mode does not look at the true contacts: it is fed what the arm's own sensors read
-// each period (JointSensing: q, q̇ and the link-side joint torque, to which it adds the sensors'
-// noise), runs a momentum observer on them every period for τ̂_ext (estimation/momentum_observer.hpp)
-// and, at its own rate once the tare is taken, the contact particle filter
-// (estimation/contact_particle_filter.hpp) on the latest τ̂_ext less the tare and q; the filter's
-// contacts are delivered after the latency, as above.
+// each period (JointSensing: q, q̇, the link-side joint torque and the base sensor's wrench, to which
+// it adds the sensors' noise), hands the readings to a ProprioceptiveContactEstimator every period
+// (estimation/proprioceptive_contact_estimator.hpp: the observers and the tare) and runs its localizer
+// at its own rate; the contacts are delivered after the latency, as above.
 //
 // Timing. The truth is known at each update(time) — once per control period. An estimator run
 // starting at t_k measures the truth of the latest update at or before t_k; the next run starts at
@@ -31,9 +30,7 @@
 #include <random>
 #include <vector>
 
-#include "cfmpc/estimation/contact_particle_filter.hpp"
-#include "cfmpc/estimation/gravity_parameter_estimator.hpp"
-#include "cfmpc/estimation/momentum_observer.hpp"
+#include "cfmpc/estimation/proprioceptive_contact_estimator.hpp"
 #include "cfmpc/messages/contact_feedback.hpp"
 #include "cfmpc/messages/true_contact.hpp"
 #include "cfmpc/model/model.hpp"
@@ -56,51 +53,25 @@ enum class FeedbackMode {
   Proprioceptive,  // estimated from the joint sensors alone
 };
 
-// The arm's own sensors and the estimator run on them (FeedbackMode::Proprioceptive). The sensor
-// noise is Gaussian and white, σ per joint; the defaults are assumptions of this project (an LWR's
-// encoders resolve well below 1e-5 rad; its velocity is a filtered difference; its joint torque
-// sensors are taken as 0.05 N m), not published figures.
-//
-// The localizer weighs each joint's residual by the σ the sensors' noise gives it through the
-// observer (the velocity noise enters as K_O M σ_v, the torque noise as σ_τ √(K_O Δ / (2 − K_O Δ)),
-// from M at the sensed q at each run), with residual_floor added in quadrature for what the model
-// does not know; localizer.residual_noise is not used. It runs on τ̂_ext less the tare (tare_time).
-struct ProprioceptiveFeedbackSettings {
-  MomentumObserverSettings observer;        // its sample_period is the channel's update_period
-  ContactParticleFilterSettings localizer;
-  double rate = 1000.0;          // [Hz], localizer runs per second
-  double latency = 1e-3;         // [s], from the measurement a run starts with to its delivery
-  double position_noise = 1e-5;  // σ [rad]
-  double velocity_noise = 1e-3;  // σ [rad/s]
-  double torque_noise = 0.05;    // σ [N m]
-  double residual_floor = 0.1;   // [N m], added in quadrature to each joint's residual σ
-  // [s] The tare: the arm is taken to be free of contact for this long after the first reading.
-  // The residual's mean over it, once the observer has settled (5/K_O), is what the model gets
-  // wrong at rest (Δg(q) of the masses it does not know, the torque sensors' offsets). It is
-  // subtracted from τ̂_ext from then on, as an F/T sensor is zeroed, and no contact is reported
-  // before the tare ends. 0: no tare. The mean's own error, of noise correlated over 1/K_O, falls
-  // as 1/√tare_time and stays in τ̂_ext as a bias, so the tare must be long enough for that bias to
-  // stay below what moves a tool's point (docs/notes/proprioceptive-feedback.md).
-  double tare_time = 1.0;
-  // The links whose mass and first moment the tare identifies besides (gravity_parameter_estimator.hpp;
-  // links empty: none). The tare's mean holds what the model gets wrong at the tare's configuration
-  // only; as the arm moves, an unknown payload's weight would be taken for a contact. Identified, the
-  // change of the model's gravity error since the tare, ê(q) − ê(q_tare), is taken out of τ̂_ext too,
-  // where the tare found an error beyond 3 standard deviations. With gravity.calibration (a load-data
-  // determination's samples) the tare identifies nothing: the calibration's estimate, where its torque
-  // is beyond 3 σ at one of its poses, is the observer's model (setIdentifiedInertias).
-  GravityParameterSettings gravity;
-
-  // [s], the momentum observer's settling time, 5/K_O (e^-5 of a step left): the tare averages the
-  // readings after it, so a tare_time other than 0 must exceed it by one update period.
-  double observerSettleTime() const { return 5.0 / observer.gain; }
+// The arm's own sensors and the estimator run on them (FeedbackMode::Proprioceptive): the estimator's
+// settings (estimation/proprioceptive_contact_estimator.hpp), whose noise figures are also the
+// noise the channel adds to the plant's readings (Gaussian, white), and how the channel runs it.
+// The base sensor besides has a constant offset, drawn anew at each reset() (σ per axis), which the
+// tare takes out.
+struct ProprioceptiveFeedbackSettings : ProprioceptiveContactEstimatorSettings {
+  double rate = 1000.0;   // [Hz], localizer runs per second
+  double latency = 1e-3;  // [s], from the measurement a run starts with to its delivery
+  double base_force_offset = 2.0;    // σ [N] of the base sensor's offset: this project's assumption
+  double base_moment_offset = 0.2;   // σ [N m]
 };
 
-// What the arm's joint sensors would read at one instant, without their noise (the plant's truth).
+// What the arm's sensors would read at one instant, without their noise (the plant's truth).
 struct JointSensing {
   const Eigen::VectorXd& q;             // nq [rad]
   const Eigen::VectorXd& v;             // nv [rad/s]
   const Eigen::VectorXd& joint_torque;  // nv [N m], link side, the mean over the period just ended (PlantReport)
+  // The base force/torque sensor's reading over that period (PlantReport::base_wrench), or nullptr.
+  const Vector6d* base_wrench = nullptr;
 };
 
 struct ContactFeedbackChannelSettings {
@@ -139,14 +110,15 @@ class ContactFeedbackChannel {
   double measuredAt() const { return delivered_.measured_at; }  // [s], time of the delivered measurement
   std::int64_t deliveries() const { return deliveries_; }
   const ContactFeedbackChannelSettings& settings() const { return settings_; }
-  // Proprioceptive mode: τ̂_ext at the latest update [N m], and the localizer (else nullptr).
-  const MomentumObserver* observer() const { return observer_.get(); }
-  // Proprioceptive mode: the tare subtracted from τ̂_ext [N m] (nv; while it is being taken, the mean
-  // so far).
-  const Eigen::VectorXd& tare() const { return tare_; }
-  const ContactParticleFilter* localizer() const { return localizer_.get(); }
-  // Proprioceptive mode with gravity links: the tare's identification (else nullptr).
-  const GravityParameterEstimator* gravity() const { return gravity_.get(); }
+  // Proprioceptive mode: the estimator (else nullptr), and its parts.
+  const ProprioceptiveContactEstimator* estimator() const { return estimator_.get(); }
+  const MomentumObserver* observer() const { return estimator_ ? &estimator_->observer() : nullptr; }
+  // The tare subtracted from τ̂_ext [N m] (nv; while it is being taken, the mean so far; empty in the
+  // other modes).
+  const Eigen::VectorXd& tare() const { return estimator_ ? estimator_->tare() : no_tare_; }
+  const ContactParticleFilter* localizer() const { return estimator_ ? &estimator_->localizer() : nullptr; }
+  // With gravity links: the tare's identification (else nullptr).
+  const GravityParameterEstimator* gravity() const { return estimator_ ? estimator_->gravity() : nullptr; }
 
  private:
   struct Sample {
@@ -177,21 +149,12 @@ class ContactFeedbackChannel {
   std::mt19937_64 random_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   // Proprioceptive mode.
-  std::unique_ptr<MomentumObserver> observer_;
-  std::unique_ptr<ContactParticleFilter> localizer_;
+  std::unique_ptr<ProprioceptiveContactEstimator> estimator_;
   Eigen::VectorXd sensed_q_, sensed_v_, sensed_torque_;  // nq, nv, nv: the latest readings with noise
-  Eigen::VectorXd residual_sigma_;                       // nv [N m], the residual's σ per joint
-  bool sensing_ = false;                                 // the observer has started
-  double sensing_since_ = 0.0;                           // [s], its first reading
-  Eigen::VectorXd tare_, corrected_;                     // nv [N m]: the tare, τ̂_ext less the tare
-  std::unique_ptr<GravityParameterEstimator> gravity_;   // the tare's identification, or null
-  Eigen::VectorXd tare_q_;                               // nq [rad], the mean sensed q over the tare
-  Eigen::VectorXd gravity_at_tare_;                      // nv [N m], ê(q_tare)
-  Eigen::VectorXd gravity_error_;                        // nv [N m], scratch: a sample's −r
-  bool gravity_significant_ = false;                     // the tare found a gravity error
-  int tare_samples_ = 0;                                 // readings in the tare so far
-  bool tared_ = false;                                   // the tare is taken: the localizer runs
-  double last_estimate_ = 0.0;                           // [s], the localizer's previous run
+  Vector6d sensed_wrench_ = Vector6d::Zero();            // the base sensor's, with noise and offset
+  Vector6d base_offset_ = Vector6d::Zero();              // the base sensor's offset since reset()
+  std::mt19937_64 offset_random_;                        // its own draws: the joints' noise stays as it was
+  Eigen::VectorXd no_tare_;                              // empty
 };
 
 }  // namespace cfmpc

@@ -29,7 +29,7 @@ enum class PlantStatus {
   DynamicsFailed,  // the integration failed (M not positive definite, a non-finite state): the state is left as it was
 };
 
-// The joint side of one control period.
+// The joint and base side of one control period.
 struct PlantReport {
   PlantStatus status = PlantStatus::Ok;
   Eigen::VectorXd applied_torque;                        // nv [N m], the command after clamping to the effort limits
@@ -37,6 +37,12 @@ struct PlantReport {
   // the joints pass to the links (applied torque less damping and friction, plus joint-limit stops,
   // less the rotor inertia's share), with no contact force in it.
   Eigen::VectorXd joint_torque;
+  // 6 [N; N m], what a force/torque sensor between the mount and the base link reads, averaged over
+  // the period like joint_torque: the wrench the robot (base link included) exerts on its mount,
+  // force then moment about the base frame's origin, in the base frame (link 0's frame, cfmpc's world
+  // frame). At rest without contact the force is m_total g, downwards; in motion the momentum rate
+  // and the contacts' wrenches enter (dynamics/base_wrench.hpp). No noise.
+  Eigen::Matrix<double, 6, 1> base_wrench = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::Array<bool, Eigen::Dynamic, 1> torque_clamped;  // nv, the command exceeded the effort limit
   Eigen::Array<bool, Eigen::Dynamic, 1> beyond_limit;    // nv, past a position limit at some sub-step
   bool any_torque_clamped = false;
@@ -51,7 +57,7 @@ struct PlantStep {
   Eigen::VectorXd v;                    // nv [rad/s]
   Span<TrueContact> contacts;           // the true contacts at `time`, at most one per link
   Span<ContactFeedback> feedback;       // the feedback available at `time` (held between deliveries)
-  const PlantReport* report = nullptr;  // torque clamping, joint limits; owned by the plant
+  const PlantReport* report = nullptr;  // the sensors' readings, torque clamping, joint limits; owned by the plant
 
   // The true contact on `link` at `time`, or nullptr.
   const TrueContact* contactOf(int link) const {

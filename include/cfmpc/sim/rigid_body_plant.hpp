@@ -23,6 +23,10 @@
 // It integrates the arm as it really is: the model with PlantSettings::model_errors' masses and
 // payload (withMassErrors) and viscous joint damping −D q̇. It has no rotor inertia and no Coulomb
 // friction (the MuJoCo plant's joint model has both), and refuses model errors that ask for them.
+//
+// The report's base wrench is, at each sub-step, link 0's weight less the spatial force joint 1
+// passes to link 1 under that sub-step's q̈ and contact forces, from its forward dynamics' Newton–Euler
+// pass (baseWrenchAfterForwardDynamics), on the arm as integrated; averaged like the joint torque.
 
 #include <Eigen/Core>
 
