@@ -441,14 +441,16 @@ void ContactParticleFilter::run(const Eigen::Ref<const Eigen::VectorXd>& q,
     cost = weakest_cost;
   }
 
-  // One contact in place of all the tracked ones, where it explains at least as well (penalties
-  // counted): contacts that each explain part of one push (a push first seen on a link beside its
-  // own, the rest of it made up by a contact elsewhere), which dropping one at a time never undoes.
-  // Within removal_gain would be the removal's rule, but it merges two true contacts that one
-  // explains nearly as well, and the detection then splits them again.
+  // With the base rows, one contact in place of all the tracked ones, where it explains at least
+  // as well (penalties counted): contacts that each explain part of one push (a push first seen on
+  // a link beside its own, the rest of it made up by a contact elsewhere), which dropping one at a
+  // time never undoes. Within removal_gain would be the removal's rule, but it merges two true
+  // contacts that one explains nearly as well, and the detection then splits them again. Without
+  // the base rows two true contacts are often no better than one (a push on link 3 loads joints 1
+  // and 2 only, which one on link 7 takes up): merging there dropped true contacts.
   bool settled_all = true;
   for (const Track& t : tracks_) settled_all = settled_all && (!t.active || t.age >= settings_.settle_time);
-  if (count >= 2 && settled_all) {
+  if (coupling_ != nullptr && count >= 2 && settled_all) {
     const int drawn = drawExploration();
     double tracked_penalty = 0.0;
     for (const Track& t : tracks_) tracked_penalty += t.active ? linkPenalty(t.link) : 0.0;

@@ -43,8 +43,8 @@
 // time wins over one that fits a single sample. Exploration particles, drawn fresh each run on every
 // link without a contact, test whether one more contact, or one in place of a tracked one, would explain the residual better by more than new_contact_gain; one more
 // is looked for only once the tracked contacts have settled. A contact whose removal
-// would raise the cost by less than removal_gain is dropped, and several settled ones are replaced
-// by one exploration particle that alone explains at least as well.
+// would raise the cost by less than removal_gain is dropped; with the base rows, several settled
+// ones are replaced by one exploration particle that alone explains at least as well.
 //
 // Inside a friction cone (μ > 0) the reported point is the best particle moved, within the
 // surface's tangent plane there, to the least-squares point of the current sample (Gauss–Newton on
