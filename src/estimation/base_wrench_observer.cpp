@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/dynamics/crba.hpp"
 #include "cfmpc/spatial/inertia.hpp"
 
 namespace cfmpc {
@@ -19,18 +19,15 @@ BaseWrenchObserver::BaseWrenchObserver(const Model& model, const MomentumObserve
 }
 
 void BaseWrenchObserver::evaluate(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& v) {
-  forwardKinematics(model_, data_, q);
-  const int n = model_.nv();
-  OriginInertia composite;
-  for (int k = n; k >= 1; --k) {
-    composite += OriginInertia::of(model_.link(k).inertia.transformed(data_.link_placement[static_cast<size_t>(k)]));
-    momentum_matrix_.col(k - 1) = composite * data_.motion_subspace[static_cast<size_t>(k)];
-  }
+  // CRBA's composite pass leaves I^c_k S_k, column k of A, and I^c_1, the moving links' mass and
+  // first moment about the origin.
+  crba(model_, data_, q);
+  for (int k = 1; k <= model_.nv(); ++k) momentum_matrix_.col(k - 1) = data_.inertia_times_axis[static_cast<size_t>(k)];
   momentum_.noalias() = momentum_matrix_ * v;
+  const OriginInertia& moving = data_.subtree_inertia[1];
   const Inertia base = model_.link(0).inertia.transformed(data_.link_placement[0]);
-  const double mass = composite.mass + base.mass;
-  const Eigen::Vector3d first_moment = composite.moment + base.mass * base.com, &g = model_.gravity();
-  weight_now_.head<3>() = mass * g;
+  const Eigen::Vector3d first_moment = moving.moment + base.mass * base.com, &g = model_.gravity();
+  weight_now_.head<3>() = (moving.mass + base.mass) * g;
   weight_now_.tail<3>() = first_moment.cross(g);
 }
 

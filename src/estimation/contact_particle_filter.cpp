@@ -126,15 +126,10 @@ double ContactParticleFilter::fit(const Candidate* candidates, int count, int fi
       // Jᵀd: joint k (≤ the link) feels the point force through S_k = (p × ω; ω).
       for (int k = 1; k <= n; ++k) {
         const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
-        columns_(k - 1, column) = k <= c.link && k >= first_joint
-                                      ? (S.head<3>().dot(d) + S.tail<3>().dot(moment)) * inverse_sigma_(k - 1)
-                                      : 0.0;
+        joint_column_(k - 1) = k <= c.link ? S.head<3>().dot(d) + S.tail<3>().dot(moment) : 0.0;
+        columns_(k - 1, column) = k >= first_joint ? joint_column_(k - 1) * inverse_sigma_(k - 1) : 0.0;
       }
       if (coupling_ != nullptr) {
-        for (int k = 1; k <= n; ++k) {
-          const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
-          joint_column_(k - 1) = k <= c.link ? S.head<3>().dot(d) + S.tail<3>().dot(moment) : 0.0;
-        }
         base_columns_.col(column).head<3>() = d;
         base_columns_.col(column).tail<3>() = moment;
         base_columns_.col(column).noalias() -= *coupling_ * joint_column_;
@@ -195,20 +190,14 @@ void ContactParticleFilter::refinePoints(int count) {
     for (int k = 1; k <= c.link; ++k) {
       const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
       const Eigen::Vector3d omega = S.tail<3>(), lever = f.cross(omega), arm = S.head<3>() + omega.cross(c.point);
-      Eigen::Matrix<double, 5, 1> row;
-      row << lever.dot(t1), lever.dot(t2), arm.dot(c.inward), arm.dot(t1), arm.dot(t2);
-      row *= inverse_sigma_(k - 1);
+      joint_rows_.row(k - 1) << lever.dot(t1), lever.dot(t2), arm.dot(c.inward), arm.dot(t1), arm.dot(t2);
+      const Eigen::Matrix<double, 5, 1> row = joint_rows_.row(k - 1).transpose() * inverse_sigma_(k - 1);
       normal.noalias() += row * row.transpose();
       gradient.noalias() += row * residual_(k - 1);
     }
     if (coupling_ != nullptr) {
       // The base reads f and r × f, less P Jᵀf: ∂/∂δ = (0; t × f) − P ∂τ/∂δ, ∂/∂Δf = (d; r × d) − P ∂τ/∂Δf.
-      joint_rows_.setZero();
-      for (int k = 1; k <= c.link; ++k) {
-        const Vector6d& S = data_.motion_subspace[static_cast<size_t>(k)];
-        const Eigen::Vector3d omega = S.tail<3>(), lever = f.cross(omega), arm = S.head<3>() + omega.cross(c.point);
-        joint_rows_.row(k - 1) << lever.dot(t1), lever.dot(t2), arm.dot(c.inward), arm.dot(t1), arm.dot(t2);
-      }
+      joint_rows_.bottomRows(data_.n - c.link).setZero();  // the rows up to the link are the joints' above
       Eigen::Matrix<double, 6, 5> rows;
       rows.col(0) << Eigen::Vector3d::Zero(), t1.cross(f);
       rows.col(1) << Eigen::Vector3d::Zero(), t2.cross(f);
@@ -577,6 +566,7 @@ void ContactParticleFilter::run(const Eigen::Ref<const Eigen::VectorXd>& q,
   }
   for (Track& t : tracks_)
     if (t.active) resample(t);
+  coupling_ = nullptr;  // the caller's rows live only as long as this run
 }
 
 }  // namespace cfmpc

@@ -17,7 +17,7 @@
 // wrong (a payload's weight, the sensor's offset) is in r as it is in τ̂_ext: the estimator's tare
 // takes out its value at rest (proprioceptive_contact_estimator.hpp).
 //
-// Cost per update: forward kinematics and one pass from the tip for the composite inertias. Sized
+// Cost per update: one CRBA (its composite inertias are A's columns). Sized
 // once; update() allocates nothing and throws nothing.
 
 #include <Eigen/Core>
