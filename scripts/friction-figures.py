@@ -3,7 +3,7 @@ controller's friction model, tabled against the paper's bounds.
 
     /usr/bin/python3 scripts/friction-figures.py [--build build] [--out out/friction] [--jobs 2]
                      [--mu 0.3,0.5,1.0] [--feedback estimator,proprioceptive] [--scenarios obstacle,hybrid]
-                     [--surfaces mujoco_default,mapping,mapping_noslip,builtin]
+                     [--surfaces mujoco_default,mapping,mapping_noslip,builtin] [--set KEY=VALUE]...
 
 Surfaces: MuJoCo's own rigid contact (`stiffness: mujoco_default`, on the box or the wall); MuJoCo on
 the scenario's material (its k and d, mujoco_plant.hpp's mapping), its friction soft as shipped
@@ -14,7 +14,8 @@ controller's friction model on (contact_model.friction_coefficient = 0.5) or off
 (0: normal-only springs). Bounds (the paper's figures): obstacle <= 15 N after the 50 ms impact;
 hybrid per-phase position / force RMSE <= 0.86 cm / 0.58 N (circle), 1.14 cm / 0.89 N (circle with
 the hand), 0.20 cm / 0.10 N (constant pose), hand <= 15 N; every status Ok. Writes OUT/table.md and
-OUT/runs/<name>/ (log, summary) and prints the table.
+OUT/runs/<name>/ (log, summary) and prints the table. --set adds an override to every run, after the
+script's own.
 """
 import argparse
 import itertools
@@ -28,7 +29,7 @@ from concurrent.futures import ThreadPoolExecutor
 BOUNDS = {"circle": (0.86, 0.58), "circle_with_human": (1.14, 0.89), "constant_pose": (0.20, 0.10)}
 
 
-def command(build, out, scenario, surface, mu, feedback, model):
+def command(build, out, scenario, surface, mu, feedback, model, extra=()):
     run = {"scenario": scenario, "surface": surface, "mu": mu, "feedback": feedback, "model": "on" if model else "off"}
     name = f"{scenario}_{surface}_mu{mu}_{feedback}_{run['model']}"
     obstacle = "world.obstacles.0.material"
@@ -41,6 +42,7 @@ def command(build, out, scenario, surface, mu, feedback, model):
         sets.append(f"world.hands.0.material.friction_coefficient={mu}")
     sets.append(f"feedback.mode={feedback}")
     sets.append(f"controller.contact_model.friction_coefficient={0.5 if model else 0.0}")
+    sets += list(extra)
     plant = "builtin" if surface == "builtin" else "mujoco"
     args = [f"{build}/cfmpc_scenario", f"examples/scenarios/{scenario}.yaml", "--plant", plant,
             "--out", f"{out}/runs/{name}", "--no-plots"]
@@ -81,8 +83,10 @@ def main():
     parser.add_argument("--feedback", default="estimator,proprioceptive")
     parser.add_argument("--scenarios", default="obstacle,hybrid")
     parser.add_argument("--surfaces", default="mujoco_default,mapping,mapping_noslip,builtin")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="an override for every run, after the script's own")
     a = parser.parse_args()
-    runs = [command(a.build, a.out, sc, su, mu, fb, model)
+    runs = [command(a.build, a.out, sc, su, mu, fb, model, a.set)
             for sc, su, mu, fb, model in itertools.product(a.scenarios.split(","), a.surfaces.split(","),
                                                             a.mu.split(","), a.feedback.split(","), (True, False))]
     os.makedirs(f"{a.out}/runs", exist_ok=True)

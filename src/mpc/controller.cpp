@@ -191,10 +191,23 @@ constexpr double kMinimumNormalShare = 0.5;
 constexpr double kEdgeProbeDistance = 0.005;
 constexpr double kMinimumSmoothNormalShare = 0.866;
 
-Eigen::Vector3d Controller::contactNormal(const ContactFeedback& feedback) const {
+// Where the link's shapes cannot tell the normal, a sliding point can: it moves in the surface's plane
+// and kinetic friction opposes that motion (Coulomb: λ̃ = λ_n (n − μ v̂)), so n is λ̃ less its part
+// along v̂. λ̃ along the motion is no kinetic friction (a moving surface, a push): then λ̃'s direction.
+Eigen::Vector3d Controller::slidingNormal(const Eigen::Vector3d& force, const Eigen::Vector3d& point_velocity) const {
+  const Eigen::Vector3d along_force = force.normalized();
+  const double speed = point_velocity.norm();
+  if (speed <= settings_.contact_model.sliding_speed) return along_force;
+  const Eigen::Vector3d motion = point_velocity / speed;
+  if (along_force.dot(motion) >= 0.0) return along_force;
+  const Eigen::Vector3d normal = (along_force - along_force.dot(motion) * motion).normalized();
+  return normal.dot(along_force) >= kMinimumNormalShare ? normal : along_force;
+}
+
+Eigen::Vector3d Controller::contactNormal(const ContactFeedback& feedback, const Eigen::Vector3d& point_velocity) const {
   const Eigen::Vector3d along_force = feedback.force.normalized();
   const std::vector<CollisionShape>& shapes = model_->link(feedback.link).collision_shapes;
-  if (shapes.empty()) return along_force;
+  if (shapes.empty()) return slidingNormal(feedback.force, point_velocity);
   const Transform& placement = data_.link_placement[static_cast<size_t>(feedback.link)];
   const SurfacePoint surface = nearestUnionSurfacePoint(shapes, placement.inverse().act(feedback.point));
   const Eigen::Vector3d tangent = surface.outward_normal.unitOrthogonal();
@@ -202,10 +215,11 @@ Eigen::Vector3d Controller::contactNormal(const ContactFeedback& feedback) const
   const Eigen::Vector3d probes[] = {tangent, -tangent, bitangent, -bitangent};
   for (const Eigen::Vector3d& probe : probes) {
     const SurfacePoint near = nearestUnionSurfacePoint(shapes, surface.point + kEdgeProbeDistance * probe);
-    if (near.outward_normal.dot(surface.outward_normal) < kMinimumSmoothNormalShare) return along_force;
+    if (near.outward_normal.dot(surface.outward_normal) < kMinimumSmoothNormalShare)
+      return slidingNormal(feedback.force, point_velocity);
   }
   const Eigen::Vector3d inward = -(placement.rotation * surface.outward_normal);
-  return inward.dot(along_force) >= kMinimumNormalShare ? inward : along_force;
+  return inward.dot(along_force) >= kMinimumNormalShare ? inward : slidingNormal(feedback.force, point_velocity);
 }
 
 SpringContact Controller::buildSpring(const ContactFeedback& measured, bool running,
@@ -215,10 +229,10 @@ SpringContact Controller::buildSpring(const ContactFeedback& measured, bool runn
   if (cm.friction_coefficient == 0.0)
     return SpringContact::fromFeedback(measured, placement, springStiffness(measured, measured.force.normalized(), running),
                                        cm.smoothing_force);
-  const Eigen::Vector3d normal = contactNormal(measured);
-  const double k = springStiffness(measured, normal, running);
   pointJacobian(data_, measured.link, placement.inverse().act(measured.point), point_jacobian_);
   const Eigen::Vector3d point_velocity = point_jacobian_ * velocity;
+  const Eigen::Vector3d normal = contactNormal(measured, point_velocity);
+  const double k = springStiffness(measured, normal, running);
   if ((point_velocity - normal.dot(point_velocity) * normal).norm() > cm.sliding_speed)
     return SpringContact::sliding(measured, placement, normal, k, cm.smoothing_force);
   return SpringContact::withFriction(measured, placement, normal, k, cm.smoothing_force, cm.tangential_stiffness_ratio * k,

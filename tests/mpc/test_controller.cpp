@@ -299,7 +299,8 @@ TEST(Controller, RejectsBadContactModelSettings) {
 
 // Friction at the contact (ContactModelSettings::friction_coefficient): a contact at rest sticks, on
 // the link's surface normal, with the prior's cone or the one its force needs; one whose point moves
-// along the surface slides; on an edge of the link's shapes the force gives the normal.
+// along the surface slides; on an edge of the link's shapes the force gives the normal, less its
+// kinetic friction where the point slides.
 TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves) {
   Loop loop;
   loop.settings.contact_model.smoothing_force = 1.0;
@@ -344,6 +345,25 @@ TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves
   controller.update(3e-3, x, std::vector<ContactFeedback>{{7, rim, 8.0 * pushed}});
   EXPECT_TRUE(set.onLink(7).normal().isApprox(pushed, 1e-12));
   EXPECT_NEAR((set.onLink(7).force(rim) - 8.0 * pushed).norm(), 0.0, 1e-12);
+  // The rim sliding (joint 1 at 0.2 rad/s) under kinetic friction against its motion: the normal is λ̃
+  // less its part along the motion, the wall's, not λ̃'s direction; a motion of the surface plane
+  // leaves the spring's depth unchanged.
+  x(7) = 0.2;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, 7);
+  pointJacobian(d, 7, Eigen::Vector3d(0.04, 0.0, 0.078), J);
+  const Eigen::Vector3d motion = (J * x.tail(7)).normalized();
+  const Eigen::Vector3d wall = pushed - pushed.dot(motion) * motion;  // ⟂ the motion
+  const Eigen::Vector3d dragged = 10.0 * wall.normalized() - 4.0 * motion;  // μ = 0.4
+  controller.update(4e-3, x, std::vector<ContactFeedback>{{7, rim, dragged}});
+  const SpringContact& sliding = set.onLink(7);
+  EXPECT_TRUE(sliding.slides);
+  EXPECT_TRUE(sliding.normal().isApprox(wall.normalized(), 1e-12)) << sliding.normal().transpose();
+  EXPECT_NEAR((sliding.force(rim) - dragged).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(sliding.depth(rim + 0.01 * motion), sliding.depth(rim), 1e-15);
+  // A force along the motion is no kinetic friction (a push): λ̃'s direction again.
+  const Eigen::Vector3d pushed_along = 10.0 * wall.normalized() + 4.0 * motion;
+  controller.update(5e-3, x, std::vector<ContactFeedback>{{7, rim, pushed_along}});
+  EXPECT_TRUE(set.onLink(7).normal().isApprox(pushed_along.normalized(), 1e-12));
   // With μ₀ = 0 the springs are the normal-only ones of before.
   loop.settings.contact_model.friction_coefficient = 0.0;
   Controller normal_only(loop.model, loop.settings, hold(loop.target));

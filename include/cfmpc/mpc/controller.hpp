@@ -188,8 +188,10 @@ class Controller {
   // k of the spring: k_env, or estimated along `normal` (unit, world) when estimate_stiffness.
   double springStiffness(const ContactFeedback& feedback, const Eigen::Vector3d& normal, bool running);
   double effectiveMass(int link, const Eigen::Vector3d& point_in_link, const Eigen::Vector3d& normal);
-  // The direction the normal force of `feedback` acts in on its link (ContactModelSettings::friction_coefficient).
-  Eigen::Vector3d contactNormal(const ContactFeedback& feedback) const;
+  // The direction the normal force of `feedback` acts in on its link (ContactModelSettings::friction_coefficient);
+  // `point_velocity`: the world velocity of the link's point at r̃, by the measured q̇.
+  Eigen::Vector3d contactNormal(const ContactFeedback& feedback, const Eigen::Vector3d& point_velocity) const;
+  Eigen::Vector3d slidingNormal(const Eigen::Vector3d& force, const Eigen::Vector3d& point_velocity) const;
   SpringContact buildSpring(const ContactFeedback& measured, bool running, const Eigen::Ref<const Eigen::VectorXd>& velocity);
   void prepareWarmStart(double t);
 
