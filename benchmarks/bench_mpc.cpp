@@ -13,6 +13,10 @@
 //                                        recorded contacts at rest are stuck springs, the friction form
 //                                        of spring_contact.hpp; against BM_MpcUpdateOneSided, a stuck
 //                                        contact's extra cost (commands not checked, only their status);
+//   BM_MpcUpdateHorizon/T:5..40          BM_MpcUpdate with one contact over horizons of T = 5, 10, 20, 40
+//                                        nodes (the cost against the horizon: linear is the goal);
+//   BM_MpcUpdateContacts/contacts:0..7   BM_MpcUpdate with up to one contact per link (links 3, 7, then
+//                                        4, 5, 6, 2, 1: tests/support/benchmark_ocp.hpp);
 //   BM_MpcUpdateScenario/obstacle|hybrid every update of the scenario's closed loop, its own settings.
 // Counters: per-call median and worst wall time [µs], the rate 1e3 / median [kHz], mean solver
 // iterations and active contacts per update, the fraction of updates that converged.
@@ -31,6 +35,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -51,12 +56,14 @@ std::string g_scenario_dir = CFMPC_SOURCE_SCENARIO_DIR;
 double g_scenario_seconds = 0.0;  // 0: the whole scenario
 
 // Recordings are made once per process (SetUp of every repetition would redo them otherwise).
-const Recording& protocolRecording(int contacts, int iterations) {
-  static std::map<std::pair<int, int>, Recording> cache;
-  const auto key = std::make_pair(contacts, iterations);
+const Recording& protocolRecording(int contacts, int iterations, int horizon = 5) {
+  static std::map<std::tuple<int, int, int>, Recording> cache;
+  const auto key = std::make_tuple(contacts, iterations, horizon);
   auto it = cache.find(key);
   if (it == cache.end())
-    it = cache.emplace(key, cfmpc::bench::recordEpisode(g_urdf_path, contacts, cfmpc::bench::protocolSettings(iterations)))
+    it = cache
+             .emplace(key, cfmpc::bench::recordEpisode(g_urdf_path, contacts,
+                                                       cfmpc::bench::protocolSettings(iterations, horizon)))
              .first;
   return it->second;
 }
@@ -181,7 +188,17 @@ void BM_MpcUpdateFriction(benchmark::State& state) {
   replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false, Variant::Friction);
 }
 
+void BM_MpcUpdateHorizon(benchmark::State& state) {
+  replay(state, protocolRecording(1, 1, static_cast<int>(state.range(0))), false);
+}
+
+void BM_MpcUpdateContacts(benchmark::State& state) {
+  replay(state, protocolRecording(static_cast<int>(state.range(0)), 1), false);
+}
+
 BENCHMARK(BM_MpcUpdate)->Apply(contactCounts);
+BENCHMARK(BM_MpcUpdateHorizon)->ArgName("T")->Arg(5)->Arg(10)->Arg(20)->Arg(40)->Apply(statistics);
+BENCHMARK(BM_MpcUpdateContacts)->ArgName("contacts")->DenseRange(0, cfmpc::benchmark_ocp::kMaxContacts)->Apply(statistics);
 BENCHMARK(BM_MpcUpdateConverged)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateOffsetFree)->Apply(contactCounts);
 BENCHMARK(BM_MpcUpdateOneSided)->Apply(contactCounts);

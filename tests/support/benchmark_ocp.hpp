@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cfmpc/dynamics/kinematics.hpp"
+#include "cfmpc/model/collision_shape.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/ocp/contact_ocp.hpp"
 
@@ -44,14 +45,22 @@ inline ContactOcpSettings settings() {
 
 // The two contacts of the 1- and 2-contact rows, anchored 2 mm beyond the contact points at q₀
 // (≈ 7 N each): on link 3 at (0, 0, 0.10) with normal +z, on link 7 at the flange with normal +x.
+// Past the benchmark's two (which = 2..6, for the cost against the number of contacts up to one per
+// link): links 4, 5, 6, 2, 1 at the surface point nearest (0, 0.3, 0.05) in the link's frame, normal +y.
+inline constexpr int kMaxContacts = 7;
 inline SpringContact contact(const Model& model, int which) {
   Data data(model);
   forwardKinematics(model, data, initialState().head(model.nq()));
   SpringContact c;
-  c.link = which == 0 ? 3 : 7;
+  constexpr int kLinks[kMaxContacts] = {3, 7, 4, 5, 6, 2, 1};
+  c.link = kLinks[which];
   c.point_in_link = which == 0 ? Eigen::Vector3d(0, 0, 0.10) : Eigen::Vector3d(0, 0, 0.078);
-  c.frame_rotation = which == 0 ? Eigen::Matrix3d::Identity()
-                                : Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  // On the link's surface, so that the feedback check takes it (within 5 cm of its shapes).
+  if (which >= 2)
+    c.point_in_link = nearestUnionSurfacePoint(model.link(c.link).collision_shapes, Eigen::Vector3d(0, 0.3, 0.05)).point;
+  c.frame_rotation = which == 0   ? Eigen::Matrix3d::Identity()
+                     : which == 1 ? Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix()
+                                  : Eigen::AngleAxisd(-0.5 * M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
   c.environment_stiffness = 3500.0;
   const Eigen::Vector3d normal = c.frame_rotation.col(2);
   c.stiffness = c.environment_stiffness * normal * normal.transpose();
@@ -59,10 +68,13 @@ inline SpringContact contact(const Model& model, int which) {
   return c;
 }
 
-// The OCP with x₀, the end-effector target and `num_contacts` (0, 1, 2) contacts in place.
-inline std::unique_ptr<ContactOcp> make(int num_contacts, const std::string& urdf) {
+// The OCP with x₀, the end-effector target and `num_contacts` (the benchmark's 0, 1, 2; up to 7)
+// contacts in place; `horizon` T (the benchmark's 5) for the cost against the horizon.
+inline std::unique_ptr<ContactOcp> make(int num_contacts, const std::string& urdf, int horizon = 5) {
   auto model = std::make_shared<const Model>(loadUrdf(urdf));
-  auto ocp = std::make_unique<ContactOcp>(model, settings());
+  ContactOcpSettings s = settings();
+  s.horizon = horizon;
+  auto ocp = std::make_unique<ContactOcp>(model, s);
   const Eigen::VectorXd x0 = initialState();
   ocp->problem().setInitialState(x0);
   Data data(*model);

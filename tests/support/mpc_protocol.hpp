@@ -42,9 +42,10 @@ struct Recording {
 
 // One Box-FDDP iteration per update (iterations = 1), or up to `iterations` to the stopping
 // tolerance 5e-5 (BoxFddpSettings' default, Crocoddyl's).
-inline ControllerSettings protocolSettings(int iterations) {
+inline ControllerSettings protocolSettings(int iterations, int horizon = 5) {
   ControllerSettings s;
   s.ocp = benchmark_ocp::settings();
+  s.ocp.horizon = horizon;
   s.solver.max_iterations = iterations;
   // "warm-started from the previous solution with its first state replaced by the measured one"
   s.warm_start = WarmStart::PreviousSolution;
