@@ -94,8 +94,9 @@ void ContactDynamicsAction::calc(ActionData& data, const Eigen::Ref<const Eigen:
   const Eigen::VectorXd* known = knownTorque();
   if (known) d.torque = u + *known;
   d.dynamics_ok = x.allFinite() && u.allFinite() &&
-                  forwardDynamics(*model_, d.dynamics, q, v, known ? Eigen::Ref<const Eigen::VectorXd>(d.torque) : u,
-                                  d.point_forces);
+                  forwardDynamicsFromKinematics(*model_, d.dynamics, d.node.kinematics, v,
+                                                known ? Eigen::Ref<const Eigen::VectorXd>(d.torque) : u,
+                                                d.point_forces);
   if (!d.dynamics_ok) {
     d.xnext.setConstant(std::numeric_limits<double>::quiet_NaN());
     d.cost = std::numeric_limits<double>::quiet_NaN();

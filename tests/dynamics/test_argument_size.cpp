@@ -51,7 +51,7 @@ TEST(ArgumentSizeDeathTest, EveryEntryPointAbortsNamingTheWrongArgument) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
   const Model model = loadUrdf(kLwr);
   const Model shorter = ModelBuilder(model.name()).addLink("only", model.joint(1), model.link(1).inertia).build();
-  Data data(model);
+  Data data(model), shorter_data(shorter);
   const Eigen::VectorXd x = Eigen::VectorXd::Zero(model.nq()), x6 = Eigen::VectorXd::Zero(model.nq() - 1);
   Eigen::VectorXd out6 = Eigen::VectorXd::Zero(model.nv() - 1);
   Eigen::MatrixXd J3x6 = Eigen::MatrixXd::Zero(3, model.nv() - 1), J5x7 = Eigen::MatrixXd::Zero(5, model.nv());
@@ -71,6 +71,10 @@ TEST(ArgumentSizeDeathTest, EveryEntryPointAbortsNamingTheWrongArgument) {
       {"crba: q has size 6, expected 7", [&] { crba(model, data, x6); }},
       {"forwardDynamics: q has size 6, expected 7", [&] { forwardDynamics(model, data, x6, x, x); }},
       {"forwardDynamics: tau has size 6, expected 7", [&] { forwardDynamics(model, data, x, x, x6); }},
+      {"forwardDynamicsFromKinematics: v has size 6, expected 7",
+       [&] { forwardDynamicsFromKinematics(model, data, data, x6, x); }},
+      {"forwardDynamicsFromKinematics: kinematics has size 1, expected 7",
+       [&] { forwardDynamicsFromKinematics(model, data, shorter_data, x, x); }},
       {"forwardDynamicsDerivatives: v has size 6, expected 7", [&] { forwardDynamicsDerivatives(model, data, x, x6); }},
       {"rneaDerivatives: v has size 6, expected 7", [&] { rneaDerivatives(model, data, x, x6, x); }},
       {"gravityTorqueDerivatives: q has size 6, expected 7", [&] { gravityTorqueDerivatives(model, data, x6); }},

@@ -82,6 +82,26 @@ TEST_P(ModelIdentities, InverseOfForwardDynamicsIsIdentity) {
   }
 }
 
+// The same operations on the same placements: equal to the last bit, whether the kinematics come
+// from another Data or from data itself.
+TEST_P(ModelIdentities, ForwardDynamicsFromKinematicsIsForwardDynamics) {
+  const Model& model = *model_;
+  Data data(model), kinematics(model), reference(model);
+  test::RandomStates rnd(model, 7);
+  for (int s = 0; s < 20; ++s) {
+    const Eigen::VectorXd q = rnd.configuration(), v = rnd.vector(), tau = rnd.vector(5.0);
+    std::vector<PointForce> forces{{rnd.link(), rnd.vector3(0.1), rnd.vector3(30.0)}};
+    ASSERT_TRUE(forwardDynamics(model, reference, q, v, tau, forces));
+    forwardKinematics(model, kinematics, q);
+    ASSERT_TRUE(forwardDynamicsFromKinematics(model, data, kinematics, v, tau, forces));
+    EXPECT_EQ(data.ddq, reference.ddq) << "state " << s;
+    EXPECT_EQ(data.M, reference.M) << "state " << s;
+    forwardKinematics(model, data, q);
+    ASSERT_TRUE(forwardDynamicsFromKinematics(model, data, data, v, tau, forces));
+    EXPECT_EQ(data.ddq, reference.ddq) << "state " << s;
+  }
+}
+
 TEST_P(ModelIdentities, MassMatrixIsSymmetricPositiveDefiniteAndIsDtauDa) {
   const Model& model = *model_;
   Data data(model);

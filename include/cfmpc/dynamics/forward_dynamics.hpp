@@ -21,4 +21,11 @@ bool forwardDynamics(const Model& model, Data& data, const Eigen::Ref<const Eige
                      const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& tau,
                      PointForces forces = {});
 
+// forwardDynamics at the q of `kinematics`, on which forwardKinematics(model, kinematics, q) ran: its
+// placements and S are copied into data, not computed again (a node of the OCP has computed them
+// for its contacts and costs). `kinematics` may be `data` itself.
+bool forwardDynamicsFromKinematics(const Model& model, Data& data, const Data& kinematics,
+                                   const Eigen::Ref<const Eigen::VectorXd>& v,
+                                   const Eigen::Ref<const Eigen::VectorXd>& tau, PointForces forces = {});
+
 }  // namespace cfmpc

@@ -63,8 +63,8 @@ class NodeStateEvaluator {
 
   Span<ContactState> contacts() const { return Span<ContactState>(contacts_.data(), static_cast<size_t>(num_contacts_)); }
 
-  // Forward kinematics at q (the dynamics recompute their own), and, if requested, g(q) in
-  // kinematics.gravity_torque and with derivatives ∂g/∂q in kinematics.dtau_dq.
+  // Forward kinematics at q (ContactDynamicsAction's forward dynamics take them from here), and, if
+  // requested, g(q) in kinematics.gravity_torque and with derivatives ∂g/∂q in kinematics.dtau_dq.
   Data kinematics;
 
  private:

@@ -70,17 +70,16 @@ inline Inertia worldInertia(const Inertia& body, const Transform& placement) {
   return body.transformed(placement);
 }
 
-// Forward pass of the RNEA: placements, S, Ṡ, v, a and the link forces f_k = I_k a_k + v_k ×* I_k v_k
-// (Newton–Euler in world coordinates: d/dt (I v) = I v̇ + v ×* I v). Gravity enters as a_0 = −g.
-inline void rneaForward(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
-                        const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& a) {
-  data.link_placement[0] = Transform{};
+// The forward pass of the RNEA past the kinematics, with the placements and S of link k current
+// (forwardKinematics at q): Ṡ, v, a and the link forces f_k = I_k a_k + v_k ×* I_k v_k (Newton–Euler
+// in world coordinates: d/dt (I v) = I v̇ + v ×* I v). Gravity enters as a_0 = −g.
+inline void rneaForwardFromKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& v,
+                                      const Eigen::Ref<const Eigen::VectorXd>& a) {
   data.link_velocity[0].setZero();
   data.link_acceleration[0].head<3>() = -model.gravity();
   data.link_acceleration[0].tail<3>().setZero();
   for (int k = 1; k <= data.n; ++k) {
     const auto K = static_cast<size_t>(k);
-    jointStep(model.joint(k), data.link_placement[K - 1], q(k - 1), data.link_placement[K], data.motion_subspace[K]);
     const Vector6d& S = data.motion_subspace[K];
     data.link_velocity[K] = data.link_velocity[K - 1] + S * v(k - 1);
     data.motion_subspace_dot[K] = motionCross(data.link_velocity[K], S);
@@ -91,6 +90,17 @@ inline void rneaForward(const Model& model, Data& data, const Eigen::Ref<const E
     data.link_force[K] = inertiaTimes(data.link_inertia_world[K], data.link_acceleration[K]) +
                          forceCross(data.link_velocity[K], data.link_momentum[K]);
   }
+}
+
+// Forward pass of the RNEA: placements and S, then rneaForwardFromKinematics.
+inline void rneaForward(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& v, const Eigen::Ref<const Eigen::VectorXd>& a) {
+  data.link_placement[0] = Transform{};
+  for (int k = 1; k <= data.n; ++k) {
+    const auto K = static_cast<size_t>(k);
+    jointStep(model.joint(k), data.link_placement[K - 1], q(k - 1), data.link_placement[K], data.motion_subspace[K]);
+  }
+  rneaForwardFromKinematics(model, data, v, a);
 }
 
 // Accelerations and link forces again, for a new q̈ at the same (q, v): the placements, S, Ṡ, v, the
