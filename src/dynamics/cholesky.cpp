@@ -46,11 +46,12 @@ void choleskySolveInPlace(const Eigen::MatrixXd& L, Eigen::VectorXd& b) {
   }
 }
 
-void choleskyInverse(const Eigen::MatrixXd& L, Eigen::MatrixXd& Linv, Eigen::MatrixXd& Minv) {
-  const Eigen::Index n = L.rows();
-  assertArgumentSizes("choleskyInverse", {{"L (columns)", L.cols(), n}, {"Linv (rows)", Linv.rows(), n},
-                                          {"Linv (columns)", Linv.cols(), n}, {"Minv (rows)", Minv.rows(), n},
-                                          {"Minv (columns)", Minv.cols(), n}});
+namespace {
+
+// With N fixed the loops unroll; the arithmetic is the same for every N.
+template <int N>
+void choleskyInverseOfSize(const Eigen::MatrixXd& L, Eigen::MatrixXd& Linv, Eigen::MatrixXd& Minv) {
+  const Eigen::Index n = N == Eigen::Dynamic ? L.rows() : N;
   for (Eigen::Index j = 0; j < n; ++j) {
     Linv(j, j) = 1.0 / L(j, j);
     for (Eigen::Index i = j + 1; i < n; ++i) {
@@ -66,6 +67,17 @@ void choleskyInverse(const Eigen::MatrixXd& L, Eigen::MatrixXd& Linv, Eigen::Mat
       Minv(i, j) = s;
       Minv(j, i) = s;
     }
+}
+
+}  // namespace
+
+void choleskyInverse(const Eigen::MatrixXd& L, Eigen::MatrixXd& Linv, Eigen::MatrixXd& Minv) {
+  const Eigen::Index n = L.rows();
+  assertArgumentSizes("choleskyInverse", {{"L (columns)", L.cols(), n}, {"Linv (rows)", Linv.rows(), n},
+                                          {"Linv (columns)", Linv.cols(), n}, {"Minv (rows)", Minv.rows(), n},
+                                          {"Minv (columns)", Minv.cols(), n}});
+  if (n == 7) choleskyInverseOfSize<7>(L, Linv, Minv);
+  else choleskyInverseOfSize<Eigen::Dynamic>(L, Linv, Minv);
 }
 
 }  // namespace cfmpc

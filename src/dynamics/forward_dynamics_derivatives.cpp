@@ -10,9 +10,11 @@ namespace cfmpc {
 namespace {
 
 // out ← −A B for square n × n matrices, columns outermost so the innermost loop runs down contiguous
-// columns (which the compiler vectorizes; Eigen's dynamic lazy product does not).
+// columns (which the compiler vectorizes; Eigen's dynamic lazy product does not). With N fixed the
+// loops unroll; the arithmetic is the same for every N.
+template <int N>
 void multiplyNegated(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out) {
-  const Eigen::Index n = A.rows();
+  const Eigen::Index n = N == Eigen::Dynamic ? A.rows() : N;
   for (Eigen::Index j = 0; j < n; ++j) {
     double* o = out.col(j).data();
     for (Eigen::Index i = 0; i < n; ++i) o[i] = 0.0;
@@ -22,6 +24,11 @@ void multiplyNegated(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::
       for (Eigen::Index i = 0; i < n; ++i) o[i] -= a[i] * b;
     }
   }
+}
+
+void multiplyNegated(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out) {
+  if (A.rows() == 7) multiplyNegated<7>(A, B, out);
+  else multiplyNegated<Eigen::Dynamic>(A, B, out);
 }
 
 }  // namespace

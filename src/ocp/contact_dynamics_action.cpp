@@ -12,6 +12,62 @@
 
 namespace cfmpc {
 
+namespace {
+
+// A_x = (∂q̈/∂q, ∂q̈/∂v), A_u = M⁻¹, and from them F_x, F_u (see the header), with n = N fixed (the
+// LWR's 7: the copies unroll and vectorize) or Dynamic. With contacts, ∂q̈/∂q gains
+// M⁻¹ Σ J_iᵀ ∂λ_i/∂q (d.contact_torque_dq), each sum in the order of k, as in the dynamic-size
+// product before it: the scenario figures stay bit for bit.
+template <int N>
+void eulerStepDerivatives(const Data& dynamics, bool with_contacts, double dt, EulerIntegrator integrator,
+                          ContactDynamicsData& d) {
+  constexpr int NX = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N;
+  using Square = Eigen::Matrix<double, N, N>;
+  const Eigen::Index n = N == Eigen::Dynamic ? dynamics.n : N, nx = 2 * n;
+  const Eigen::Map<const Square> a_v(dynamics.ddq_dv.data(), n, n), a_u(dynamics.Minv.data(), n, n);
+  Eigen::Map<Eigen::Matrix<double, N, NX>> A_x(d.euler.acceleration_dx.data(), n, nx);
+  auto a_q = A_x.template leftCols<N>(n);
+  a_q = Eigen::Map<const Square>(dynamics.ddq_dq.data(), n, n);
+  if (with_contacts) {
+    const Eigen::Map<const Square> contact_torque_dq(d.contact_torque_dq.data(), n, n);
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (Eigen::Index k = 0; k < n; ++k) s += a_u(i, k) * contact_torque_dq(k, j);
+        a_q(i, j) += s;
+      }
+  }
+  A_x.template rightCols<N>(n) = a_v;
+  Eigen::Map<Square>(d.euler.acceleration_du.data(), n, n) = a_u;
+  d.euler.valid = true;
+  d.euler.time_step = dt;
+  d.euler.position_gain = integrator == EulerIntegrator::SemiImplicit ? dt * dt : 0.0;
+
+  Eigen::Map<Eigen::Matrix<double, NX, NX>> Fx(d.Fx.data(), nx, nx);
+  Eigen::Map<Eigen::Matrix<double, NX, N>> Fu(d.Fu.data(), nx, n);
+  auto Fqq = Fx.template topLeftCorner<N, N>(n, n), Fqv = Fx.template topRightCorner<N, N>(n, n);
+  auto Fvq = Fx.template bottomLeftCorner<N, N>(n, n), Fvv = Fx.template bottomRightCorner<N, N>(n, n);
+  auto Fu_q = Fu.template topRows<N>(n), Fu_v = Fu.template bottomRows<N>(n);
+  Fvq = dt * a_q;
+  Fvv = dt * a_v;
+  Fvv.diagonal().array() += 1.0;
+  Fu_v = dt * a_u;
+  if (integrator == EulerIntegrator::SemiImplicit) {
+    // q⁺ = q + Δt v⁺: the q rows are Δt times the v rows plus (I, 0).
+    Fqq = dt * Fvq;
+    Fqq.diagonal().array() += 1.0;
+    Fqv = dt * Fvv;
+    Fu_q = dt * Fu_v;
+  } else {
+    Fqq.setIdentity();
+    Fqv.setIdentity();
+    Fqv *= dt;
+    Fu_q.setZero();
+  }
+}
+
+}  // namespace
+
 ContactDynamicsData::ContactDynamicsData(const Model& model, int nu, bool with_gravity_torque)
     : ActionData(model.nq() + model.nv(), nu),
       node(model, with_gravity_torque),
@@ -123,47 +179,18 @@ void ContactDynamicsAction::calcDiff(ActionData& data, const Eigen::Ref<const Ei
   const auto q = x.head(nq), v = x.tail(nv);
   d.node.differentiate(*model_);
   forwardDynamicsDerivatives(*model_, d.dynamics, q, v, d.point_forces);
-
-  // A_x = (∂q̈/∂q, ∂q̈/∂v), the first with ∂λ/∂q; A_u = M⁻¹.
-  auto a_q = d.euler.acceleration_dx.leftCols(nv);
-  a_q = d.dynamics.ddq_dq;
-  if (!d.node.contacts().empty()) {
+  const bool with_contacts = !d.node.contacts().empty();
+  if (with_contacts) {
     d.contact_torque_dq.setZero();
     for (const ContactState& c : d.node.contacts()) d.contact_torque_dq.noalias() += c.jacobian.transpose() * c.force_dq;
-    a_q.noalias() += d.dynamics.Minv.lazyProduct(d.contact_torque_dq);
   }
-  d.euler.acceleration_dx.rightCols(nv) = d.dynamics.ddq_dv;
-  d.euler.acceleration_du = d.dynamics.Minv;
-
-  const double dt = time_step_;
-  d.euler.valid = true;
-  d.euler.time_step = dt;
-  d.euler.position_gain = integrator_ == EulerIntegrator::SemiImplicit ? dt * dt : 0.0;
-  const auto a_v = d.euler.acceleration_dx.rightCols(nv);
-  const auto& a_u = d.euler.acceleration_du;
-  auto Fqq = d.Fx.topLeftCorner(nv, nv), Fqv = d.Fx.topRightCorner(nv, nv);
-  auto Fvq = d.Fx.bottomLeftCorner(nv, nv), Fvv = d.Fx.bottomRightCorner(nv, nv);
-  Fvq = dt * a_q;
-  Fvv = dt * a_v;
-  Fvv.diagonal().array() += 1.0;
-  d.Fu.bottomRows(nv) = dt * a_u;
-  if (integrator_ == EulerIntegrator::SemiImplicit) {
-    // q⁺ = q + Δt v⁺: the q rows are Δt times the v rows plus (I, 0).
-    Fqq = dt * Fvq;
-    Fqq.diagonal().array() += 1.0;
-    Fqv = dt * Fvv;
-    d.Fu.topRows(nv) = dt * d.Fu.bottomRows(nv);
-  } else {
-    Fqq.setIdentity();
-    Fqv.setIdentity();
-    Fqv *= dt;
-    d.Fu.topRows(nv).setZero();
-  }
+  if (nv == 7) eulerStepDerivatives<7>(d.dynamics, with_contacts, time_step_, integrator_, d);
+  else eulerStepDerivatives<Eigen::Dynamic>(d.dynamics, with_contacts, time_step_, integrator_, d);
 
   clearCostDerivatives(d);
   d.control = u;
   const NodeState node = d.node.state(*model_, q, v, &d.control, knownTorque());
-  for (size_t i = 0; i < costs_.size(); ++i) costs_[i]->calcDiff(*d.costs[i], node, dt, d);
+  for (size_t i = 0; i < costs_.size(); ++i) costs_[i]->calcDiff(*d.costs[i], node, time_step_, d);
 }
 
 void ContactDynamicsAction::calc(ActionData& data, const Eigen::Ref<const Eigen::VectorXd>& x) const {

@@ -215,6 +215,45 @@ TEST_P(ContactDynamicsActionTest, NodeWithAllCostsMatchesNumDiff) {
   }
 }
 
+// An arm of another size than the LWR's 7 takes the dynamic-size kernels (contact_dynamics_action.cpp,
+// forward_dynamics_derivatives.cpp, cholesky.cpp): the same derivatives, against the numdiff twin.
+TEST(ContactDynamicsAction, AnotherArmSizeMatchesNumDiff) {
+  const auto model = std::make_shared<const Model>(loadUrdf(CFMPC_TEST_MODEL_DIR "/test_chain.urdf"));
+  const int n = model->nv();
+  ASSERT_NE(n, 7);
+  for (const EulerIntegrator integrator : {EulerIntegrator::SemiImplicit, EulerIntegrator::Explicit}) {
+    auto contacts = std::make_shared<ContactSet>(model->nq());
+    auto action = std::make_shared<ContactDynamicsAction>(model, contacts, 0.025, NodeKind::Running, integrator);
+    NumDiffActionModel numdiff(action, NumDiffSettings{true, 1e-4, false, 0.0});
+    auto data = action->createData();
+    auto nd_data = numdiff.createData();
+    test::RandomStates rnd(*model, 23);
+    Data scratch(*model);
+    for (int s = 0; s < 5; ++s) {
+      const Eigen::VectorXd q = rnd.configuration();
+      forwardKinematics(*model, scratch, q);
+      const int link = n;
+      const Eigen::Vector3d local = model->link(link).collision_shapes.front().placement.translation;
+      const ContactFeedback feedback{link, pointPosition(scratch, link, local), 15.0 * rnd.vector3().normalized()};
+      contacts->clear();
+      contacts->set(SpringContact::fromFeedback(feedback, scratch.link_placement[static_cast<size_t>(link)], 3500.0));
+      Eigen::VectorXd x(2 * n);
+      x << q, rnd.vector();
+      const Eigen::VectorXd u = gravityTorque(*model, scratch, q) + rnd.vector(2.0);
+      action->calc(*data, x, u);
+      action->calcDiff(*data, x, u);
+      numdiff.calc(*nd_data, x, u);
+      numdiff.calcDiff(*nd_data, x, u);
+      EXPECT_LT(test::relativeError(data->Fx, nd_data->Fx), 1e-6) << "state " << s;
+      EXPECT_LT(test::relativeError(data->Fu, nd_data->Fu), 1e-6) << "state " << s;
+      // The v rows of F_x are (Δt A_q, I + Δt A_v).
+      Eigen::MatrixXd a_x = data->Fx.bottomRows(n);
+      a_x.rightCols(n).diagonal().array() -= 1.0;
+      EXPECT_LT(test::relativeError(data->euler.acceleration_dx, a_x / 0.025), 1e-12) << "state " << s;
+    }
+  }
+}
+
 TEST(ContactDynamicsAction, NonFiniteStateGivesNaNCostNotGarbage) {
   const auto model = lwr();
   auto contacts = std::make_shared<ContactSet>(model->nq());
