@@ -250,12 +250,13 @@ bool BoxFddp::backwardPass() {
       expandEuler(d, w, Vxx_[t + 1]);
     else
       expandDense(d, w, Vxx_[t + 1]);
-    Vx_[t] = w.Qx;
-    Vxx_[t] = w.Qxx;
-    if (w.Qu.size() > 0) {
+    if (w.Qu.size() == 0) {
+      Vx_[t] = w.Qx;
+      Vxx_[t] = w.Qxx;
+    } else {
       if (!computePolicy(ti)) return false;
       detail::withNodeKernels(nx_, w.Qu.size(), [&](auto kernels) {
-        decltype(kernels)::updateValue(w.Qxu, k_[t], K_[t], Vx_[t], Vxx_[t]);
+        decltype(kernels)::updateValue(w.Qx, w.Qxx, w.Qxu, k_[t], K_[t], Vx_[t], Vxx_[t]);
       });
       w.Quu_k.noalias() = w.Quu * k_[t];
       control_gradient_ += w.Qu.dot(k_[t]);

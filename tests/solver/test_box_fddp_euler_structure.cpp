@@ -66,9 +66,9 @@ void checkKernels(int n, double position_gain) {
 
   const Eigen::MatrixXd K = randomMatrix(rng, nu, nx);
   const Eigen::VectorXd k = randomMatrix(rng, nu, 1);
-  Eigen::VectorXd Vx = Qx;
-  Eigen::MatrixXd Vxx = Qxx;
-  detail::NodeKernels<N>::updateValue(Qxu, k, K, Vx, Vxx);
+  Eigen::VectorXd Vx(nx);
+  Eigen::MatrixXd Vxx(nx, nx);
+  detail::NodeKernels<N>::updateValue(Qx, Qxx, Qxu, k, K, Vx, Vxx);
   close(Vx, Qx + Qxu * k, "V_x");
   close(Vxx, Qxx + Qxu * K, "V_xx");
 }

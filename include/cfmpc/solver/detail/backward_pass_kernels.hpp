@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "cfmpc/core/action_model.hpp"
+#include "cfmpc/solver/detail/lazy_product.hpp"
 
 namespace cfmpc {
 
@@ -52,18 +53,18 @@ struct NodeKernels {
     VG = c * V.leftCols(n) + dt * V.rightCols(n);
     VFx.leftCols(n) = V.leftCols(n);
     VFx.rightCols(n) = dt * V.leftCols(n) + V.rightCols(n);
-    VFx.noalias() += VG.lazyProduct(A_xT.transpose());
+    lazyProduct<true>(VFx, VFx, VG, A_xT.transpose());
     GtVFx = c * VFx.topRows(n) + dt * VFx.bottomRows(n);
     Qxx = ConstMap<NX, NX>(d.Lxx.data(), nx, nx);
     Qxx.topRows(n) += VFx.topRows(n);
     Qxx.bottomRows(n) += dt * VFx.topRows(n) + VFx.bottomRows(n);
-    Qxx.noalias() += A_xT.lazyProduct(GtVFx);
+    lazyProduct<true>(Qxx, Qxx, A_xT, GtVFx);
 
     Gtv = c * v.head(n) + dt * v.tail(n);
     Qx = ConstMap<NX, 1>(d.Lx.data(), nx);
     Qx.head(n) += v.head(n);
     Qx.tail(n) += dt * v.head(n) + v.tail(n);
-    Qx.noalias() += A_xT.lazyProduct(Gtv);
+    lazyProduct<true>(Qx, Qx, A_xT, Gtv);
     if (nu == 0) return;
 
     ConstMap<N, N> A_u(e.acceleration_du.data(), n, nu);
@@ -74,27 +75,28 @@ struct NodeKernels {
     Map<N, 1> Qu(q.Qu.data(), nu);
     Map<N, N> Quu(q.Quu.data(), nu, nu);
     A_uT = A_u.transpose();
-    VFu.noalias() = VG.lazyProduct(A_u);
+    lazyProduct<false>(VFu, VFu, VG, A_u);
     GtVFu = c * VFu.topRows(n) + dt * VFu.bottomRows(n);
     Qu = ConstMap<N, 1>(d.Lu.data(), nu);
-    Qu.noalias() += A_uT.lazyProduct(Gtv);
+    lazyProduct<true>(Qu, Qu, A_uT, Gtv);
     Qxu = ConstMap<NX, N>(d.Lxu.data(), nx, nu);
     Qxu.topRows(n) += VFu.topRows(n);
     Qxu.bottomRows(n) += dt * VFu.topRows(n) + VFu.bottomRows(n);
-    Qxu.noalias() += A_xT.lazyProduct(GtVFu);
+    lazyProduct<true>(Qxu, Qxu, A_xT, GtVFu);
     Quu = ConstMap<N, N>(d.Luu.data(), nu, nu);
-    Quu.noalias() += A_uT.lazyProduct(GtVFu);
+    lazyProduct<true>(Quu, Quu, A_uT, GtVFu);
   }
 
-  // V_x += Q_xu k, V_xx += Q_xu K.
-  static void updateValue(const Eigen::MatrixXd& Qxu_buffer, const Eigen::VectorXd& k_buffer,
+  // V_x = Q_x + Q_xu k, V_xx = Q_xx + Q_xu K.
+  static void updateValue(const Eigen::VectorXd& Qx_buffer, const Eigen::MatrixXd& Qxx_buffer,
+                          const Eigen::MatrixXd& Qxu_buffer, const Eigen::VectorXd& k_buffer,
                           const Eigen::MatrixXd& K_buffer, Eigen::VectorXd& Vx_buffer, Eigen::MatrixXd& Vxx_buffer) {
     const Eigen::Index nx = Qxu_buffer.rows(), nu = Qxu_buffer.cols();
     ConstMap<NX, N> Qxu(Qxu_buffer.data(), nx, nu);
     Map<NX, NX> Vxx(Vxx_buffer.data(), nx, nx);
     Map<NX, 1> Vx(Vx_buffer.data(), nx);
-    Vx.noalias() += Qxu.lazyProduct(ConstMap<N, 1>(k_buffer.data(), nu));
-    Vxx.noalias() += Qxu.lazyProduct(ConstMap<N, NX>(K_buffer.data(), nu, nx));
+    lazyProduct<true>(Vx, ConstMap<NX, 1>(Qx_buffer.data(), nx), Qxu, ConstMap<N, 1>(k_buffer.data(), nu));
+    lazyProduct<true>(Vxx, ConstMap<NX, NX>(Qxx_buffer.data(), nx, nx), Qxu, ConstMap<N, NX>(K_buffer.data(), nu, nx));
   }
 };
 
