@@ -25,5 +25,7 @@ cfmpc_add_test(test_solver_box_fddp_lwr test_box_fddp_lwr.cpp)
 # replace dense ones for speed, against those dense products, and the solver with and without them on
 # the benchmark OCP.
 cfmpc_add_test(test_solver_box_fddp_euler_structure test_box_fddp_euler_structure.cpp)
-# The hand-written fixed-size products of those kernels, bit for bit against Eigen's, so that they move no figure.
+# The hand-written fixed-size products of those kernels and the box-QP's Cholesky factor, bit for bit against
+# Eigen's, so that they move no figure.
 cfmpc_add_test(test_solver_lazy_product test_lazy_product.cpp)
+cfmpc_add_test(test_solver_llt_in_place test_llt_in_place.cpp)

@@ -11,11 +11,12 @@
 // the identity elsewhere — so the Cholesky storage never changes size (no allocation) and a solve
 // with it returns exactly zero on the clamped rows.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "cfmpc/solver/detail/llt_in_place.hpp"
 
 namespace cfmpc {
 
@@ -94,18 +95,24 @@ class BoxQp {
   bool isFree(int i) const { return free_(i); }
   int freeCount() const { return static_cast<int>(free_.count()); }
   int iterations() const { return iterations_; }
-  const Eigen::LLT<Eigen::MatrixXd>& factor() const { return masked_factor_; }  // of H̃
+  const Eigen::MatrixXd& factor() const { return factor_; }  // lower triangle: L of H̃ = L Lᵀ
 
  private:
   template <class Hessian>
   bool factorizeFree(const Eigen::MatrixBase<Hessian>& H);
+  // rhs ← H̃⁻¹ rhs by the two triangular solves of Eigen's LLT::solveInPlace.
+  template <class Rhs>
+  void solveWithFactor(Eigen::MatrixBase<Rhs>& rhs) const {
+    factor_.triangularView<Eigen::Lower>().solveInPlace(rhs);
+    factor_.adjoint().triangularView<Eigen::Upper>().solveInPlace(rhs);
+  }
 
   int n_;
   BoxQpSettings settings_;
   Eigen::Matrix<bool, Eigen::Dynamic, 1> free_;           // n, free set at the current iterate
-  Eigen::Matrix<bool, Eigen::Dynamic, 1> factored_free_;  // n, free set that masked_factor_ belongs to
-  Eigen::MatrixXd masked_hessian_;                        // n x n, H̃: H_ff on free x free, I elsewhere
-  Eigen::LLT<Eigen::MatrixXd> masked_factor_;             // n x n, Cholesky of H̃
+  Eigen::Matrix<bool, Eigen::Dynamic, 1> factored_free_;  // n, free set that factor_ belongs to
+  // n x n, H̃ (H_ff on free x free, I elsewhere) factorized in place: L in the lower triangle.
+  Eigen::MatrixXd factor_;
   Eigen::VectorXd gradient_;                              // n, ∇f = g + Hx
   Eigen::VectorXd direction_;                             // n, Newton step on the free set
   Eigen::VectorXd trial_;                                 // n, P(x + s d)
@@ -118,8 +125,7 @@ inline BoxQp::BoxQp(int n, BoxQpSettings settings)
       settings_(settings),
       free_(Eigen::Matrix<bool, Eigen::Dynamic, 1>::Constant(n, true)),
       factored_free_(Eigen::Matrix<bool, Eigen::Dynamic, 1>::Constant(n, true)),
-      masked_hessian_(Eigen::MatrixXd::Identity(n, n)),
-      masked_factor_(n),
+      factor_(Eigen::MatrixXd::Identity(n, n)),
       gradient_(Eigen::VectorXd::Zero(n)),
       direction_(Eigen::VectorXd::Zero(n)),
       trial_(Eigen::VectorXd::Zero(n)),
@@ -127,13 +133,14 @@ inline BoxQp::BoxQp(int n, BoxQpSettings settings)
 
 template <class Hessian>
 bool BoxQp::factorizeFree(const Eigen::MatrixBase<Hessian>& H) {
-  for (int j = 0; j < n_; ++j)
-    for (int i = 0; i < n_; ++i)
-      masked_hessian_(i, j) = (free_(i) && free_(j)) ? H(i, j) : (i == j ? 1.0 : 0.0);
-  masked_factor_.compute(masked_hessian_);
+  if (free_.all()) {
+    factor_ = H;
+  } else {
+    for (int j = 0; j < n_; ++j)
+      for (int i = 0; i < n_; ++i) factor_(i, j) = (free_(i) && free_(j)) ? H(i, j) : (i == j ? 1.0 : 0.0);
+  }
   factored_free_ = free_;
-  // LLT reports success on a NaN pivot (the comparison fails silently), hence the finiteness check.
-  return masked_factor_.info() == Eigen::Success && masked_factor_.matrixLLT().diagonal().allFinite();
+  return detail::lltInPlace(factor_);
 }
 
 template <class Hessian, class Gradient, class Solution>
@@ -143,7 +150,7 @@ BoxQpStatus BoxQp::solveUnconstrained(const Eigen::MatrixBase<Hessian>& H, const
   free_.setConstant(true);
   if (!factorizeFree(H)) return BoxQpStatus::NotPositiveDefinite;
   x = -g;
-  masked_factor_.solveInPlace(x);
+  solveWithFactor(x);
   return BoxQpStatus::Converged;
 }
 
@@ -191,7 +198,7 @@ BoxQpStatus BoxQp::solve(const Eigen::MatrixBase<Hessian>& H, const Eigen::Matri
 
     // Newton step on the free set, clamped variables held: d_f = −H_ff⁻¹ ∇f_f, d_c = 0.
     for (int i = 0; i < n_; ++i) direction_(i) = free_(i) ? -gradient_(i) : 0.0;
-    masked_factor_.solveInPlace(direction_);
+    solveWithFactor(direction_);
     const double directional_derivative = gradient_.dot(direction_);  // < 0 for H_ff ≻ 0
     if (!(directional_derivative < 0.0)) {
       status = BoxQpStatus::Converged;  // d is at rounding level: nothing left to gain
@@ -237,7 +244,7 @@ template <class Rhs>
 void BoxQp::solveFreeInPlace(Eigen::MatrixBase<Rhs>& rhs) const {
   for (int i = 0; i < n_; ++i)
     if (!factored_free_(i)) rhs.row(i).setZero();
-  masked_factor_.solveInPlace(rhs);
+  solveWithFactor(rhs);
 }
 
 namespace detail {
@@ -249,20 +256,34 @@ void solveOnTheRightByColumns(const Eigen::MatrixXd& L, Lhs& lhs) {
   const Eigen::Index n = L.rows();
   Eigen::Map<Eigen::Matrix<double, Rows, Eigen::Dynamic>, 0, Eigen::OuterStride<>> x(
       lhs.derived().data(), lhs.rows(), lhs.cols(), Eigen::OuterStride<>(lhs.derived().outerStride()));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index k = 0; k < i; ++k) x.col(i) -= L(i, k) * x.col(k);
-    x.col(i) *= 1.0 / L(i, i);
-  }
-  for (Eigen::Index i = n - 1; i >= 0; --i) {
-    for (Eigen::Index k = i + 1; k < n; ++k) x.col(i) -= L(k, i) * x.col(k);
-    x.col(i) *= 1.0 / L(i, i);
+  if constexpr (Rows == Eigen::Dynamic) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (Eigen::Index k = 0; k < i; ++k) x.col(i) -= L(i, k) * x.col(k);
+      x.col(i) *= 1.0 / L(i, i);
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      for (Eigen::Index k = i + 1; k < n; ++k) x.col(i) -= L(k, i) * x.col(k);
+      x.col(i) *= 1.0 / L(i, i);
+    }
+  } else {
+    // The same operations, with the column being solved for held in registers across the sum.
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Eigen::Matrix<double, Rows, 1> column = x.col(i);
+      for (Eigen::Index k = 0; k < i; ++k) column -= L(i, k) * x.col(k);
+      x.col(i) = column * (1.0 / L(i, i));
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+      Eigen::Matrix<double, Rows, 1> column = x.col(i);
+      for (Eigen::Index k = i + 1; k < n; ++k) column -= L(k, i) * x.col(k);
+      x.col(i) = column * (1.0 / L(i, i));
+    }
   }
 }
 }  // namespace detail
 
 template <class Lhs>
 void BoxQp::solveFreeOnTheRight(Eigen::MatrixBase<Lhs>& lhs) const {
-  const Eigen::MatrixXd& L = masked_factor_.matrixLLT();  // lower triangle holds L, H̃ = L Lᵀ
+  const Eigen::MatrixXd& L = factor_;  // lower triangle holds L, H̃ = L Lᵀ
   for (int i = 0; i < n_; ++i)
     if (!factored_free_(i)) lhs.col(i).setZero();
   if constexpr (Lhs::IsRowMajor) {
