@@ -14,6 +14,7 @@ option(CFMPC_BUILD_TESTS "Build the tests" ON)
 option(CFMPC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CFMPC_BUILD_EXAMPLES "Build the examples" ON)
 option(CFMPC_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
+option(CFMPC_BUILD_PYTHON "Build the Python bindings (python/) when pybind11 and Python 3's development files are found" ON)
 # CFMPC_SANITIZE: empty, or a -fsanitize= list such as "address,undefined" or "thread". It applies to
 # everything built here (library, tests, examples, benchmarks); timings of such a build mean nothing.
 # Debug information is the build type's choice (-g doubles an instrumented compile here).
@@ -221,6 +222,9 @@ if(CFMPC_BUILD_BENCHMARKS)
 endif()
 if(CFMPC_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(CFMPC_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 # Always: it builds the libFuzzer binaries with CFMPC_BUILD_FUZZERS and the replay tests with CFMPC_BUILD_TESTS.
 add_subdirectory(fuzz)

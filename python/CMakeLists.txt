@@ -1,0 +1,51 @@
+# The Python bindings: a package `cfmpc` (python/cfmpc) around a compiled `_cfmpc` extension, built
+# when pybind11 and Python 3's development files are found. The build tree holds the package in
+# ${CMAKE_CURRENT_BINARY_DIR} (PYTHONPATH=build/python), the install in CFMPC_PYTHON_INSTALL_DIR.
+
+# pybind11 2.10 picks up an already found Python3 (its "new" FindPython mode), so the interpreter the
+# extension is built for is the one given as Python3_EXECUTABLE.
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(NOT Python3_FOUND)
+  message(STATUS "cfmpc: Python 3 development files not found (Debian: python3-dev), so no Python bindings")
+  return()
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT pybind11_FOUND)
+  message(STATUS "cfmpc: pybind11 not found (Debian: pybind11-dev), so no Python bindings")
+  return()
+endif()
+message(STATUS "cfmpc: Python bindings for ${Python3_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
+
+# Debian's layout (lib/python3/dist-packages); a virtualenv or another prefix sets its own.
+set(CFMPC_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the cfmpc Python package (relative to the prefix, or absolute)")
+
+pybind11_add_module(_cfmpc
+  src/module.cpp
+  src/arrays.cpp
+  src/bind_model.cpp
+  src/bind_dynamics.cpp
+)
+target_link_libraries(_cfmpc PRIVATE cfmpc::cfmpc cfmpc::scenario)
+target_compile_options(_cfmpc PRIVATE ${cfmpc_warnings})
+# The package beside the extension in the build tree, so that it imports from there as installed.
+set(cfmpc_python_package_dir ${CMAKE_CURRENT_BINARY_DIR}/cfmpc)
+set_target_properties(_cfmpc PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${cfmpc_python_package_dir})
+file(GLOB cfmpc_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cfmpc/*.py)
+foreach(source ${cfmpc_python_sources})
+  get_filename_component(name ${source} NAME)
+  configure_file(${source} ${cfmpc_python_package_dir}/${name} COPYONLY)
+endforeach()
+
+# Installed: the extension finds libcfmpc*.so in the prefix's library directory.
+if(IS_ABSOLUTE "${CFMPC_PYTHON_INSTALL_DIR}")
+  set(cfmpc_python_install_full "${CFMPC_PYTHON_INSTALL_DIR}/cfmpc")
+else()
+  set(cfmpc_python_install_full "${CMAKE_INSTALL_PREFIX}/${CFMPC_PYTHON_INSTALL_DIR}/cfmpc")
+endif()
+file(RELATIVE_PATH cfmpc_lib_from_python ${cfmpc_python_install_full} ${CMAKE_INSTALL_FULL_LIBDIR})
+set_target_properties(_cfmpc PROPERTIES INSTALL_RPATH "$ORIGIN/${cfmpc_lib_from_python}")
+install(TARGETS _cfmpc LIBRARY DESTINATION ${CFMPC_PYTHON_INSTALL_DIR}/cfmpc)
+install(FILES ${cfmpc_python_sources} DESTINATION ${CFMPC_PYTHON_INSTALL_DIR}/cfmpc)
+

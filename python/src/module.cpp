@@ -1,0 +1,10 @@
+// The compiled half of the `cfmpc` package; python/cfmpc/__init__.py re-exports it.
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_cfmpc, m) {
+  m.doc() = "cfmpc: contact-feedback MPC for torque-controlled arms (C++ core)";
+  cfmpc_python::bindModel(m);
+  cfmpc_python::bindDynamics(m);
+}
