@@ -26,6 +26,9 @@ pybind11_add_module(_cfmpc
   src/arrays.cpp
   src/bind_model.cpp
   src/bind_dynamics.cpp
+  src/bind_ocp.cpp
+  src/bind_solver.cpp
+  src/bind_controller.cpp
 )
 target_link_libraries(_cfmpc PRIVATE cfmpc::cfmpc cfmpc::scenario)
 target_compile_options(_cfmpc PRIVATE ${cfmpc_warnings})

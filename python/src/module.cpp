@@ -7,4 +7,7 @@ PYBIND11_MODULE(_cfmpc, m) {
   m.doc() = "cfmpc: contact-feedback MPC for torque-controlled arms (C++ core)";
   cfmpc_python::bindModel(m);
   cfmpc_python::bindDynamics(m);
+  cfmpc_python::bindOcp(m);
+  cfmpc_python::bindSolver(m);
+  cfmpc_python::bindController(m);
 }
