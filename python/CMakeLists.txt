@@ -29,6 +29,8 @@ pybind11_add_module(_cfmpc
   src/bind_ocp.cpp
   src/bind_solver.cpp
   src/bind_controller.cpp
+  src/bind_sim.cpp
+  src/bind_scenario.cpp
 )
 target_link_libraries(_cfmpc PRIVATE cfmpc::cfmpc cfmpc::scenario)
 target_compile_options(_cfmpc PRIVATE ${cfmpc_warnings})

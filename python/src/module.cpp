@@ -10,4 +10,6 @@ PYBIND11_MODULE(_cfmpc, m) {
   cfmpc_python::bindOcp(m);
   cfmpc_python::bindSolver(m);
   cfmpc_python::bindController(m);
+  cfmpc_python::bindSim(m);
+  cfmpc_python::bindScenario(m);
 }
