@@ -54,3 +54,22 @@ set_target_properties(_cfmpc PROPERTIES INSTALL_RPATH "$ORIGIN/${cfmpc_lib_from_
 install(TARGETS _cfmpc LIBRARY DESTINATION ${CFMPC_PYTHON_INSTALL_DIR}/cfmpc)
 install(FILES ${cfmpc_python_sources} DESTINATION ${CFMPC_PYTHON_INSTALL_DIR}/cfmpc)
 
+# The C++ side of the tests' comparisons and of benchmarks/bench_update.py (not installed).
+add_executable(cfmpc_python_reference tests/cpp_reference.cpp)
+target_link_libraries(cfmpc_python_reference PRIVATE cfmpc::cfmpc)
+target_compile_options(cfmpc_python_reference PRIVATE ${cfmpc_warnings})
+
+# The pytest suite, as one ctest test, where pytest is there to run it.
+if(CFMPC_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy"
+                  RESULT_VARIABLE cfmpc_pytest_missing OUTPUT_QUIET ERROR_QUIET)
+  if(cfmpc_pytest_missing)
+    message(STATUS "cfmpc: pytest or NumPy not found for ${Python3_EXECUTABLE} (Debian: python3-pytest, python3-numpy), so no Python tests")
+  else()
+    add_test(NAME Python.Pytest
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(Python.Pytest PROPERTIES
+      LABELS python TIMEOUT 300
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CFMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};CFMPC_CPP_REFERENCE=$<TARGET_FILE:cfmpc_python_reference>")
+  endif()
+endif()

@@ -1,0 +1,26 @@
+"""The inputs cpp_reference.cpp computes its figures at (kept in step with it by hand)."""
+
+import numpy as np
+
+Q = np.array([0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0])
+V = np.array([0.1, -0.2, 0.3, -0.1, 0.2, 0.05, -0.3])
+A = np.array([0.5, -0.3, 0.2, 0.1, -0.4, 0.3, 0.2])
+TAU = np.array([1.0, 20.0, -2.0, 5.0, 0.5, -1.0, 0.2])
+
+
+def hold_controller_settings(cfmpc):
+    """examples/02_mpc_loop.cpp's settings: position and velocity costs, the barrier, one iteration."""
+    settings = cfmpc.ControllerSettings()
+    settings.ocp.running = cfmpc.MotionWeights(position=500.0, velocity=0.5, state_limits=50.0)
+    settings.ocp.terminal = settings.ocp.running
+    settings.ocp.control_weight = 5e-4
+    settings.ocp.barrier.weight = 5.0
+    settings.ocp.barrier.links = [1, 2, 3, 4, 5, 6, 7]
+    settings.solver.max_iterations = 1
+    return settings
+
+
+def hold_controller(cfmpc, model):
+    """The Controller of cpp_reference.cpp: holding the flange where it is at Q."""
+    position = cfmpc.frame_placement(model, Q, "lwr_flange").translation
+    return cfmpc.Controller(model, hold_controller_settings(cfmpc), cfmpc.hold(position)), position
