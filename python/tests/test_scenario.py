@@ -27,7 +27,7 @@ def test_short_obstacle_run_returns_a_summary(tmp_path):
     summary = run.summary.to_dict()
     assert summary["name"] == "obstacle"
     assert summary["updates"] == 300
-    assert summary["status_counts"] == {"Ok": 300} or sum(summary["status_counts"].values()) == 300
+    assert summary["status_counts"] == {"ok": 300} == run.summary.status_counts
     assert summary["max_contact_force_N"] == pytest.approx(0.0)  # the box is met at 5.1 s
     assert run.summary.updates == 300 and not run.summary.plant_failed
     assert (tmp_path / "summary.json").exists() and (tmp_path / "log.csv").exists()
@@ -36,7 +36,7 @@ def test_short_obstacle_run_returns_a_summary(tmp_path):
     assert record["end_effector"].shape == (30, 3) and record["contact_force"].shape == (30, 8, 3)
     assert np.all(record["status"] == int(cfmpc.ControllerStatus.Ok))
     np.testing.assert_allclose(record["end_effector"], record["reference_position"], atol=5e-3)
-    assert "max contact force" in run.summary.to_text().lower() or run.summary.to_text()
+    assert "obstacle" in run.summary.to_text()
 
 
 def test_scenario_errors_are_value_errors():
