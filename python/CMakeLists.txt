@@ -2,6 +2,11 @@
 # when pybind11 and Python 3's development files are found. The build tree holds the package in
 # ${CMAKE_CURRENT_BINARY_DIR} (PYTHONPATH=build/python), the install in CFMPC_PYTHON_INSTALL_DIR.
 
+# Debian's pybind11 and NumPy belong to Debian's interpreter, which need not be the first python3 on
+# PATH (a pyenv's, say): it is the default unless Python3_EXECUTABLE names another.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python 3 interpreter the bindings are built for")
+endif()
 # pybind11 2.10 picks up an already found Python3 (its "new" FindPython mode), so the interpreter the
 # extension is built for is the one given as Python3_EXECUTABLE.
 find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
