@@ -389,6 +389,7 @@ INSTANTIATE_TEST_SUITE_P(
     Models, AgainstKdl,
     ::testing::Values(Case{"lwr4plus", CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_base_link", "lwr_flange"},
                       Case{"lwr4plus_from_world", CFMPC_MODEL_DIR "/lwr4plus.urdf", "world", "lwr_flange"},
+                      Case{"iiwa14", CFMPC_MODEL_DIR "/iiwa14.urdf", "world", "iiwa_flange"},
                       Case{"test_chain", CFMPC_TEST_MODEL_DIR "/test_chain.urdf", "base_link", "tool_tip"}),
     [](const ::testing::TestParamInfo<Case>& param_info) { return param_info.param.name; });
 

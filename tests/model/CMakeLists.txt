@@ -1,3 +1,4 @@
 cfmpc_add_test(test_model_urdf test_urdf.cpp)
 cfmpc_add_test(test_model_collision_shape test_collision_shape.cpp)
 cfmpc_add_test(test_model_model test_model.cpp)
+cfmpc_add_test(test_model_urdf_iiwa test_urdf_iiwa.cpp)
