@@ -15,7 +15,9 @@ namespace detail {
 
 // B_k = ½(İ_k − h_k ×̄), with İ the time derivative of the world inertia: the centre of mass moves
 // with ċ = v + ω × c and the world-axes rotational inertia with İ_c = [ω]× I_c − I_c [ω]×.
-inline Matrix6d coriolisMatrix(const Inertia& I, const Vector6d& velocity, const Vector6d& momentum) {
+// Written into B in place rather than returned: the 6×6 result is then not built in a temporary and
+// copied into data.subtree_coriolis (the same values, one copy of 36 doubles fewer per link).
+inline void coriolisMatrix(const Inertia& I, const Vector6d& velocity, const Vector6d& momentum, Matrix6d& B) {
   const Eigen::Vector3d w = velocity.tail<3>();
   const Eigen::Vector3d c = I.com, c_dot = pointVelocityOf(velocity, I.com);
   // [ω]× I_c − I_c [ω]× = A + Aᵀ with A = [ω]× I_c (I_c symmetric), A's columns ω × I_c,j.
@@ -26,12 +28,10 @@ inline Matrix6d coriolisMatrix(const Inertia& I, const Vector6d& velocity, const
   bottom_right.diagonal().array() += 2.0 * I.mass * c_dot.dot(c);
   bottom_right -= skew(momentum.tail<3>());
   const Eigen::Matrix3d mCdot = skew(I.mass * c_dot), F = skew(momentum.head<3>());
-  Matrix6d B;
   B.topLeftCorner<3, 3>().setZero();
   B.topRightCorner<3, 3>() = -0.5 * (mCdot + F);
   B.bottomLeftCorner<3, 3>() = 0.5 * (mCdot - F);
   B.bottomRightCorner<3, 3>() = 0.5 * bottom_right;
-  return B;
 }
 
 // The backward sweep of the derivatives, once the forward pass (placements, S, Ṡ, v, a, world
@@ -60,11 +60,15 @@ inline void rneaDerivativesBackward(Data& data, PointForces forces, bool composi
     const auto K = static_cast<size_t>(k);
     const Inertia& Ik = data.link_inertia_world[K];
     data.subtree_force[K] = data.link_force[K];
-    data.subtree_coriolis[K] = coriolisMatrix(Ik, data.link_velocity[K], data.link_momentum[K]);
+    coriolisMatrix(Ik, data.link_velocity[K], data.link_momentum[K], data.subtree_coriolis[K]);
     if (!composite_inertia_current) data.subtree_inertia[K] = OriginInertia::of(Ik);
     if (k < n) {
       data.subtree_force[K] += data.subtree_force[K + 1];
-      data.subtree_coriolis[K] += data.subtree_coriolis[K + 1];
+      // The top-left 3×3 block of every B_k is +0 (set so above), hence of every B^c_k too: +0 + +0
+      // is +0, so that block's nine additions are skipped without changing a bit. Columns 3–5 are
+      // contiguous (18 doubles), then the bottom-left block.
+      data.subtree_coriolis[K].rightCols<3>() += data.subtree_coriolis[K + 1].rightCols<3>();
+      data.subtree_coriolis[K].bottomLeftCorner<3, 3>() += data.subtree_coriolis[K + 1].bottomLeftCorner<3, 3>();
       if (!composite_inertia_current) data.subtree_inertia[K] += data.subtree_inertia[K + 1];
       if (with_forces) data.subtree_point_force_rotation[K] += data.subtree_point_force_rotation[K + 1];
     }
