@@ -98,6 +98,7 @@ INSTANTIATE_TEST_SUITE_P(
     Models, DynamicsDerivatives,
     ::testing::Values(Case{"lwr", CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_flange", 0},
                       Case{"lwr_with_forces", CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_flange", 3},
+                      Case{"iiwa14_with_forces", CFMPC_MODEL_DIR "/iiwa14.urdf", "iiwa_flange", 3},
                       Case{"test_chain", CFMPC_TEST_MODEL_DIR "/test_chain.urdf", "", 0},
                       Case{"test_chain_with_forces", CFMPC_TEST_MODEL_DIR "/test_chain.urdf", "", 3}),
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });

@@ -175,9 +175,10 @@ TEST_P(ModelIdentities, EnergyBalanceAlongATrajectory) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, ModelIdentities,
-                         ::testing::Values(kLwr, std::string(CFMPC_TEST_MODEL_DIR "/test_chain.urdf")),
+                         ::testing::Values(kLwr, std::string(CFMPC_MODEL_DIR "/iiwa14.urdf"),
+                                           std::string(CFMPC_TEST_MODEL_DIR "/test_chain.urdf")),
                          [](const ::testing::TestParamInfo<std::string>& info) {
-                           return info.index == 0 ? std::string("lwr") : std::string("test_chain");
+                           return info.index == 0 ? std::string("lwr") : info.index == 1 ? std::string("iiwa14") : std::string("test_chain");
                          });
 
 }  // namespace

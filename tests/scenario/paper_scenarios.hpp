@@ -14,6 +14,9 @@ namespace cfmpc::test {
 
 inline const std::string kObstacle = CFMPC_SCENARIO_DIR "/obstacle.yaml";
 inline const std::string kHybrid = CFMPC_SCENARIO_DIR "/hybrid.yaml";
+// The same two experiments on the second arm, the KUKA LBR iiwa 14 (models/iiwa14.md).
+inline const std::string kIiwaObstacle = CFMPC_SCENARIO_DIR "/iiwa_obstacle.yaml";
+inline const std::string kIiwaHybrid = CFMPC_SCENARIO_DIR "/iiwa_hybrid.yaml";
 
 // Scenario 1 in 7 s: the line to the unreachable target takes 4 s instead of 8, so contact comes earlier.
 inline std::vector<std::string> shortObstacle() {

@@ -67,6 +67,20 @@ TEST(ScenarioFigures, HybridWithoutFeedbackDoesNotRegulateTheForce) {
   EXPECT_GT(s.phase("constant_pose")->force_rmse_N, 5.0);
 }
 
+// The second arm: its files share the LWR files' segment layout, so the same shortening applies to
+// the obstacle; the hybrid runs at full length (its laps are not the LWR's, 6 s of wall time).
+TEST(ScenarioFigures, IiwaObstacleWithFeedbackStaysBelowTheBarrier) {
+  const ScenarioSummary s = runScenario(loadScenario(test::kIiwaObstacle, shortObstacle()));
+  std::cout << toText(s);  // the figures reached, in the test's log
+  test::expectObstacleBelowTheBarrier(s);
+}
+
+TEST(ScenarioFigures, IiwaHybridReachesThePaperFigures) {
+  const ScenarioSummary s = runScenario(loadScenario(test::kIiwaHybrid, {}));
+  std::cout << toText(s);  // the figures reached, in the test's log
+  test::expectHybridWithinThePaper(s);
+}
+
 }  // namespace
 }  // namespace cfmpc
 
