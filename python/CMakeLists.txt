@@ -22,9 +22,30 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "cfmpc: Python bindings for ${Python3_EXECUTABLE} (pybind11 ${pybind11_VERSION})")
 
-# Debian's layout (lib/python3/dist-packages); a virtualenv or another prefix sets its own.
-set(CFMPC_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages" CACHE STRING
-    "Where cmake --install puts the cfmpc Python package (relative to the prefix, or absolute)")
+# Where the interpreter looks under a prefix: its own platlib relative to its own prefix, which is
+# lib/python3.X/site-packages for CPython, a pyenv's or a virtualenv's. Debian's python3 puts its
+# default under local/ (/usr/local/lib/python3.X/dist-packages, relative to /usr) and looks in
+# lib/python3.X/dist-packages under both /usr/local and /usr, so the local/ is dropped. Neither
+# CMAKE_INSTALL_LIBDIR (lib/x86_64-linux-gnu for the prefix /usr) nor lib/python3/dist-packages under
+# /usr/local is on Debian's sys.path.
+execute_process(
+  COMMAND ${Python3_EXECUTABLE} -c
+    "import os, sysconfig; d = os.path.relpath(sysconfig.get_path('platlib'), sysconfig.get_config_var('platbase')); print(d[len('local/'):] if d.startswith('local/') else d)"
+  OUTPUT_VARIABLE cfmpc_python_platlib OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE cfmpc_python_platlib_failed)
+if(cfmpc_python_platlib_failed OR cfmpc_python_platlib STREQUAL "" OR IS_ABSOLUTE "${cfmpc_python_platlib}"
+   OR cfmpc_python_platlib MATCHES "^\\.\\.")
+  set(cfmpc_python_platlib "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages")
+endif()
+# A build directory configured before kept the old default, which no python3 finds: replace it.
+if(NOT DEFINED CACHE{CFMPC_PYTHON_INSTALL_DIR} OR CFMPC_PYTHON_INSTALL_DIR STREQUAL "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages")
+  set(CFMPC_PYTHON_INSTALL_DIR "${cfmpc_python_platlib}" CACHE STRING
+      "Where cmake --install puts the cfmpc Python package (relative to the prefix, or absolute)" FORCE)
+endif()
+if(IS_ABSOLUTE "${CFMPC_PYTHON_INSTALL_DIR}")
+  message(STATUS "cfmpc: the Python package installs to ${CFMPC_PYTHON_INSTALL_DIR}/cfmpc")
+else()
+  message(STATUS "cfmpc: the Python package installs to <prefix>/${CFMPC_PYTHON_INSTALL_DIR}/cfmpc")
+endif()
 
 pybind11_add_module(_cfmpc
   src/module.cpp
@@ -77,4 +98,17 @@ if(CFMPC_BUILD_TESTS)
       LABELS python TIMEOUT 300
       ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CFMPC_SOURCE_DIR=${PROJECT_SOURCE_DIR};CFMPC_CPP_REFERENCE=$<TARGET_FILE:cfmpc_python_reference>")
   endif()
+endif()
+
+# The installed package: `cmake --install` to a scratch prefix, then `import cfmpc` from there alone.
+if(CFMPC_BUILD_TESTS)
+  add_test(NAME Python.InstallImport
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_import
+      -DPYTHON=${Python3_EXECUTABLE}
+      -DPACKAGE_DIR=${CFMPC_PYTHON_INSTALL_DIR}
+      -DCONFIG=$<CONFIG>
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/run_install_import.cmake)
+  set_tests_properties(Python.InstallImport PROPERTIES LABELS "python;install" TIMEOUT 300)
 endif()
