@@ -5,6 +5,7 @@
 
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "cfmpc/model/collision_shape.hpp"
 #include "cfmpc/model/effort_limits.hpp"
 #include "cfmpc/model/model.hpp"
 #include "cfmpc/model/urdf.hpp"
@@ -84,10 +85,39 @@ void bindModel(py::module_& m) {
       .def_readonly("velocity_limit", &Joint::velocity_limit)
       .def_readonly("effort_limit", &Joint::effort_limit);
 
+  py::enum_<ShapeType>(m, "ShapeType")
+      .value("Sphere", ShapeType::Sphere)
+      .value("Cylinder", ShapeType::Cylinder)
+      .value("Box", ShapeType::Box);
+
+  py::class_<SurfacePoint> surface_point(m, "SurfacePoint", "A point on a surface and the outward normal there.");
+  surface_point.def(py::init<>());
+  defArray(surface_point, "point", &SurfacePoint::point);
+  defArray(surface_point, "outward_normal", &SurfacePoint::outward_normal);
+
+  py::class_<CollisionShape> shape(m, "CollisionShape", "A sphere, cylinder (axis z) or box placed in its link's frame.");
+  shape.def(py::init<>())
+      .def_static("sphere", &CollisionShape::sphere, py::arg("radius"), py::arg("placement") = Transform{})
+      .def_static("cylinder", &CollisionShape::cylinder, py::arg("radius"), py::arg("length"),
+                  py::arg("placement") = Transform{})
+      .def_static(
+          "box", [](py::handle size, const Transform& placement) { return CollisionShape::box(toVector3(size, "size"), placement); },
+          py::arg("size"), py::arg("placement") = Transform{}, "size: the full edge lengths [m]")
+      .def_readwrite("type", &CollisionShape::type)
+      .def_readwrite("placement", &CollisionShape::placement)
+      .def_readwrite("radius", &CollisionShape::radius)
+      .def_readwrite("length", &CollisionShape::length)
+      .def("signed_distance",
+           [](const CollisionShape& s, py::handle point) { return s.signedDistance(toVector3(point, "point")); },
+           py::arg("point"), "[m] from a point of the parent frame to the surface; negative inside")
+      .def("surface_area", &CollisionShape::surfaceArea);
+  defArray(shape, "size", &CollisionShape::size);
+
   py::class_<Link>(m, "Link")
       .def_readonly("name", &Link::name)
       .def_readonly("joint", &Link::joint)
-      .def_readonly("inertia", &Link::inertia);
+      .def_readonly("inertia", &Link::inertia)
+      .def_readonly("collision_shapes", &Link::collision_shapes, "link frame (a list: a copy)");
 
   py::class_<Frame>(m, "Frame")
       .def_readonly("name", &Frame::name)

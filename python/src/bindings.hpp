@@ -6,7 +6,7 @@
 
 namespace cfmpc_python {
 
-void bindModel(pybind11::module_& m);       // Transform, Inertia, Model, load_urdf
+void bindModel(pybind11::module_& m);       // Transform, Inertia, CollisionShape, Model, load_urdf
 void bindDynamics(pybind11::module_& m);    // Data, PointForce, the kernels and their derivatives
 void bindOcp(pybind11::module_& m);         // ContactFeedback, SpringContact, ContactSet, ContactOcp
 void bindSolver(pybind11::module_& m);      // BoxFddp
