@@ -55,6 +55,7 @@ pybind11_add_module(_cfmpc
   src/bind_ocp.cpp
   src/bind_solver.cpp
   src/bind_controller.cpp
+  src/bind_estimation.cpp
   src/bind_sim.cpp
   src/bind_scenario.cpp
 )

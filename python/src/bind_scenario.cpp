@@ -146,6 +146,8 @@ void bindScenario(py::module_& m) {
       .def_readonly("plant_engine", &Scenario::plant_engine)
       .def_readwrite("plant", &Scenario::plant)
       .def_readwrite("disturbance_estimation", &Scenario::disturbance_estimation)
+      .def_readwrite("disturbance", &Scenario::disturbance)
+      .def_readwrite("joint_torque_feedback", &Scenario::joint_torque_feedback, "JointTorqueFeedbackSettings or None")
       .def_readonly("body_links", &Scenario::body_links)
       .def_readonly("phases", &Scenario::phases)
       .def_readwrite("log_every", &Scenario::log_every)

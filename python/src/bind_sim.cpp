@@ -62,9 +62,18 @@ void bindSim(py::module_& m) {
       .def_readwrite("point_rmse", &ContactEstimatorPerformance::point_rmse)
       .def_readwrite("force_rmse", &ContactEstimatorPerformance::force_rmse);
 
+  // The estimator's settings (bind_estimation.cpp) and how the channel runs it.
+  py::class_<ProprioceptiveFeedbackSettings, ProprioceptiveContactEstimatorSettings>(m, "ProprioceptiveFeedbackSettings")
+      .def(py::init<>())
+      .def_readwrite("rate", &ProprioceptiveFeedbackSettings::rate, "[Hz], localizer runs per second")
+      .def_readwrite("latency", &ProprioceptiveFeedbackSettings::latency, "[s]")
+      .def_readwrite("base_force_offset", &ProprioceptiveFeedbackSettings::base_force_offset, "sigma [N]")
+      .def_readwrite("base_moment_offset", &ProprioceptiveFeedbackSettings::base_moment_offset, "sigma [N m]");
+
   py::class_<ContactFeedbackChannelSettings>(m, "ContactFeedbackChannelSettings")
       .def(py::init<>())
       .def_readwrite("mode", &ContactFeedbackChannelSettings::mode)
+      .def_readwrite("proprioceptive", &ContactFeedbackChannelSettings::proprioceptive)
       .def_readwrite("single_contact", &ContactFeedbackChannelSettings::single_contact)
       .def_readwrite("multiple_contacts", &ContactFeedbackChannelSettings::multiple_contacts)
       .def_readwrite("update_period", &ContactFeedbackChannelSettings::update_period)

@@ -11,6 +11,7 @@ void bindDynamics(pybind11::module_& m);    // Data, PointForce, the kernels and
 void bindOcp(pybind11::module_& m);         // ContactFeedback, SpringContact, ContactSet, ContactOcp
 void bindSolver(pybind11::module_& m);      // BoxFddp
 void bindController(pybind11::module_& m);  // references, ControllerSettings, Controller
+void bindEstimation(pybind11::module_& m);  // the observers, the contact particle filter and estimator, d̂
 void bindSim(pybind11::module_& m);         // TrueContact, feedback channel, obstacles, plants
 void bindScenario(pybind11::module_& m);    // Scenario, load_scenario, run_scenario
 

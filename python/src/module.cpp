@@ -10,6 +10,7 @@ PYBIND11_MODULE(_cfmpc, m) {
   cfmpc_python::bindOcp(m);
   cfmpc_python::bindSolver(m);
   cfmpc_python::bindController(m);
+  cfmpc_python::bindEstimation(m);
   cfmpc_python::bindSim(m);
   cfmpc_python::bindScenario(m);
 }
