@@ -24,14 +24,30 @@ def model():
     return cfmpc.load_urdf(str(MODEL_PATH))
 
 
-@pytest.fixture(scope="session")
-def cpp_reference():
-    """The figures of cfmpc_python_reference (python/tests/cpp_reference.cpp) at reference_inputs.py's inputs."""
+def _reference_program():
     program = os.environ.get("CFMPC_CPP_REFERENCE")
     if not program:
         program = SOURCE_DIR / "build" / "python" / "cfmpc_python_reference"
     if not pathlib.Path(program).exists():
         pytest.skip(f"the C++ reference program {program} is not built")
-    out = subprocess.run([str(program), str(MODEL_PATH), "--updates", "3"], check=True, capture_output=True, text=True)
-    figures = json.loads(out.stdout)
+    return str(program)
+
+
+def _run_reference(*args):
+    out = subprocess.run([_reference_program(), str(MODEL_PATH), *map(str, args)], check=True, capture_output=True,
+                         text=True)
+    return json.loads(out.stdout)
+
+
+@pytest.fixture(scope="session")
+def cpp_reference():
+    """The figures of cfmpc_python_reference (python/tests/cpp_reference.cpp) at reference_inputs.py's inputs."""
+    figures = _run_reference("--updates", 3)
     return {key: np.asarray(value) if isinstance(value, list) else value for key, value in figures.items()}
+
+
+@pytest.fixture(scope="session")
+def cpp_estimation_reference():
+    """cfmpc_python_reference --estimation: the estimator on the Simulator's readings, link 3 on the box."""
+    return _run_reference("--estimation")
+

@@ -1,7 +1,12 @@
-// cfmpc_python_reference MODEL [--updates N]: the C++ side of the Python tests and of the binding
-// overhead benchmark. At fixed inputs (those of python/tests/reference_inputs.py) it prints, as JSON,
-// the mass matrix, RNEA torque, forward dynamics, and the command of N Controller updates on a hold
-// at the start pose (t = k ms, the same state every time), with the mean wall time per update.
+// cfmpc_python_reference MODEL [--updates N | --estimation]: the C++ side of the
+// Python tests and of the binding overhead benchmark, printing JSON (doubles to 17 digits, so that
+// they read back exactly). At fixed inputs (those of python/tests/reference_inputs.py):
+//  - by default, the mass matrix, RNEA torque, forward dynamics, and the command of N Controller
+//    updates on a hold at the start pose (t = k ms, the same state every time), with the mean wall
+//    time per update;
+//  - --estimation: the hold controller driving link 3 onto a box in the built-in Simulator, and the
+//    ProprioceptiveContactEstimator (joint torques and base sensor) on the plant's readings every
+//    period; the last true contact and what the estimator found.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -9,14 +14,19 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "cfmpc/dynamics/crba.hpp"
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
+#include "cfmpc/estimation/proprioceptive_contact_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/mpc/controller.hpp"
+#include "cfmpc/sim/obstacle.hpp"
+#include "cfmpc/sim/simulator.hpp"
 
 namespace {
 
@@ -33,11 +43,95 @@ std::string json(const Eigen::MatrixXd& m) {
   return out.str();
 }
 
+std::string json(double x) {
+  std::ostringstream out;
+  out.precision(17);
+  out << x;
+  return out.str();
+}
+
+std::string json(const std::vector<cfmpc::ContactFeedback>& contacts) {
+  std::string out = "[";
+  for (size_t i = 0; i < contacts.size(); ++i)
+    out += (i ? "," : "") + std::string("{\"link\":") + std::to_string(contacts[i].link) + ",\"point\":" +
+           json(contacts[i].point) + ",\"force\":" + json(contacts[i].force) + "}";
+  return out + "]";
+}
+
+std::string json(cfmpc::Span<cfmpc::TrueContact> contacts) {
+  std::string out = "[";
+  for (size_t i = 0; i < contacts.size(); ++i)
+    out += (i ? "," : "") + std::string("{\"link\":") + std::to_string(contacts[i].link) + ",\"point\":" +
+           json(contacts[i].point) + ",\"force\":" + json(contacts[i].force) + "}";
+  return out + "]";
+}
+
+// reference_inputs.py's hold_controller_settings: examples/02_mpc_loop.cpp's, one iteration.
+cfmpc::ControllerSettings holdSettings() {
+  cfmpc::ControllerSettings settings;
+  settings.ocp.running = {500.0, 0.0, 0.5, 50.0};
+  settings.ocp.terminal = settings.ocp.running;
+  settings.ocp.control_weight = 5e-4;
+  settings.ocp.barrier.weight = 5.0;
+  settings.ocp.barrier.links = {1, 2, 3, 4, 5, 6, 7};
+  settings.solver.max_iterations = 1;
+  return settings;
+}
+
+// reference_inputs.py's ESTIMATION_*: the obstacle scenario's box, reached in a second instead of
+// eight, and the estimator's settings.
+int estimation(const std::shared_ptr<const cfmpc::Model>& model, const Eigen::VectorXd& q) {
+  const int n = model->nq();
+  cfmpc::Data data(*model);
+  cfmpc::forwardKinematics(*model, data, q);
+  const Eigen::Vector3d start = cfmpc::framePlacement(*model, data, model->frameIndex("lwr_flange")).translation;
+  cfmpc::PiecewiseTrajectory::Segment hold, line, target;
+  hold.end = 0.2;
+  hold.from = start;
+  line.kind = cfmpc::PiecewiseTrajectory::Kind::Line;
+  line.start = 0.2;
+  line.end = 1.2;
+  line.from = start;
+  line.to = Eigen::Vector3d(0.74, 0.0, 0.60);
+  target.start = 1.2;
+  target.end = 1e9;
+  target.from = line.to;
+  cfmpc::Controller controller(model, holdSettings(),
+                               std::make_shared<cfmpc::PiecewiseTrajectory>(std::vector{hold, line, target}));
+  const cfmpc::Obstacle box = cfmpc::Obstacle::box("box", Eigen::Vector3d(0.275, 0.0, 0.5225), Eigen::Matrix3d::Identity(),
+                                                   Eigen::Vector3d(0.05, 0.15, 0.0225), cfmpc::ContactMaterial{1e4, 50.0, 0.0, false});
+  cfmpc::Simulator robot(*model, cfmpc::Environment({box}));
+  robot.reset(q, Eigen::VectorXd::Zero(n));
+  cfmpc::ProprioceptiveContactEstimatorSettings settings;
+  settings.base_sensor = true;
+  settings.tare_time = 0.15;
+  cfmpc::ProprioceptiveContactEstimator estimator(*model, settings);
+
+  const int periods = 1600;
+  const cfmpc::PlantStep* step = &robot.last();
+  Eigen::VectorXd x(2 * n);
+  std::vector<cfmpc::ContactFeedback> found;
+  for (int k = 0; k < periods; ++k) {
+    x << step->q, step->v;
+    const cfmpc::Command& command = controller.update(step->time, x, {});
+    step = &robot.step(command.torque);
+    const cfmpc::Span<cfmpc::ContactFeedback> f = estimator.update(
+        cfmpc::ArmSensorReadings{step->time, step->q, step->v, step->report->joint_torque, &step->report->base_wrench});
+    found.assign(f.begin(), f.end());
+  }
+  std::cout << "{\"periods\":" << periods << ",\"time\":" << json(step->time) << ",\"q\":" << json(step->q)
+            << ",\"truth\":" << json(step->contacts) << ",\"found\":" << json(found)
+            << ",\"external_torque\":" << json(estimator.externalTorque())
+            << ",\"external_wrench\":" << json(estimator.externalWrench()) << "}\n";
+  return 0;
+}
+
+
 }  // namespace
 
 int main(int argc, char** argv) try {
   if (argc < 2) {
-    std::cerr << "usage: " << argv[0] << " MODEL [--updates N]\n";
+    std::cerr << "usage: " << argv[0] << " MODEL [--updates N | --estimation]\n";
     return 2;
   }
   int updates = 1;
@@ -51,6 +145,7 @@ int main(int argc, char** argv) try {
   v << 0.1, -0.2, 0.3, -0.1, 0.2, 0.05, -0.3;
   a << 0.5, -0.3, 0.2, 0.1, -0.4, 0.3, 0.2;
   tau << 1.0, 20.0, -2.0, 5.0, 0.5, -1.0, 0.2;
+  if (argc >= 3 && std::string(argv[2]) == "--estimation") return estimation(model, q);
 
   cfmpc::Data data(*model);
   const Eigen::MatrixXd M = cfmpc::crba(*model, data, q);
@@ -59,13 +154,7 @@ int main(int argc, char** argv) try {
   const Eigen::VectorXd ddq = data.ddq;
 
   // The Controller of examples/02_mpc_loop.cpp, holding the flange where it is at q.
-  cfmpc::ControllerSettings settings;
-  settings.ocp.running = {500.0, 0.0, 0.5, 50.0};
-  settings.ocp.terminal = settings.ocp.running;
-  settings.ocp.control_weight = 5e-4;
-  settings.ocp.barrier.weight = 5.0;
-  settings.ocp.barrier.links = {1, 2, 3, 4, 5, 6, 7};
-  settings.solver.max_iterations = 1;
+  const cfmpc::ControllerSettings settings = holdSettings();
   cfmpc::forwardKinematics(*model, data, q);
   cfmpc::PiecewiseTrajectory::Segment hold;
   hold.end = 1e9;

@@ -24,3 +24,32 @@ def hold_controller(cfmpc, model):
     """The Controller of cpp_reference.cpp: holding the flange where it is at Q."""
     position = cfmpc.frame_placement(model, Q, "lwr_flange").translation
     return cfmpc.Controller(model, hold_controller_settings(cfmpc), cfmpc.hold(position)), position
+
+
+# cpp_reference.cpp --estimation: the obstacle scenario's box, and the flange sent at it in a second
+# (link 3 lands on the box), with the estimator on the joint torques and the base sensor.
+ESTIMATION_PERIODS = 1600
+ESTIMATION_TARGET = np.array([0.74, 0.0, 0.60])
+
+
+def estimation_box(cfmpc):
+    return cfmpc.Obstacle.box("box", [0.275, 0.0, 0.5225], None, [0.05, 0.15, 0.0225], cfmpc.ContactMaterial(1e4, 50.0))
+
+
+def estimation_controller(cfmpc, model):
+    """The hold controller of cpp_reference.cpp, its reference a hold, a line onto the box, a hold."""
+    start = cfmpc.frame_placement(model, Q, "lwr_flange").translation
+    references = cfmpc.PiecewiseTrajectory([
+        cfmpc.segment("hold", 0.0, 0.2, from_=start),
+        cfmpc.segment("line", 0.2, 1.2, from_=start, to=ESTIMATION_TARGET),
+        cfmpc.segment("hold", 1.2, 1e9, from_=ESTIMATION_TARGET),
+    ])
+    return cfmpc.Controller(model, hold_controller_settings(cfmpc), references)
+
+
+def estimation_settings(cfmpc):
+    settings = cfmpc.ProprioceptiveContactEstimatorSettings()
+    settings.base_sensor = True
+    settings.tare_time = 0.15
+    return settings
+

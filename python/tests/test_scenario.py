@@ -60,3 +60,23 @@ def test_make_plant_runs_the_scenario_on_it():
     run = cfmpc.run_scenario_on(scenario, plant, record_every=0)
     assert run.summary.updates == 50 and run.record["time"].shape == (0,)
     assert math.isclose(plant.last.time, 0.05, abs_tol=1e-9)
+
+
+def test_the_estimation_settings_of_a_file():
+    scenario = cfmpc.load_scenario(OBSTACLE)
+    assert scenario.disturbance_estimation
+    assert scenario.disturbance.gravity.links == [2, 3, 4, 5, 6, 7] and scenario.disturbance.gravity.payload_link == 7
+    assert scenario.disturbance.learn_in_contact
+    assert scenario.joint_torque_feedback.time_constant == 0.002 and scenario.joint_torque_feedback.limit == 2.0
+    scenario.joint_torque_feedback = None
+    assert scenario.joint_torque_feedback is None
+    scenario = cfmpc.load_scenario(OBSTACLE, SHORT + ["feedback.mode=proprioceptive",
+                                                      "feedback.proprioceptive.base_sensor=true"])
+    channel = scenario.plant.feedback
+    assert channel.mode == cfmpc.FeedbackMode.Proprioceptive and channel.proprioceptive.base_sensor
+    channel.proprioceptive.tare_time = 0.5  # nested settings edited in place
+    assert scenario.plant.feedback.proprioceptive.tare_time == 0.5
+    # The channel's settings are an estimator's settings: a Python loop can run the same estimator.
+    model = cfmpc.load_urdf(scenario.model_path)
+    estimator = cfmpc.ProprioceptiveContactEstimator(model, scenario.plant.feedback.proprioceptive)
+    assert estimator.settings.base_sensor and estimator.settings.tare_time == 0.5
