@@ -60,6 +60,12 @@ pybind11_add_module(_cfmpc
   src/bind_scenario.cpp
 )
 target_link_libraries(_cfmpc PRIVATE cfmpc::cfmpc cfmpc::scenario)
+# The MuJoCo plant's class only where its library is built (the top level's CFMPC_HAVE_MUJOCO).
+if(TARGET cfmpc::mujoco)
+  target_sources(_cfmpc PRIVATE src/bind_mujoco.cpp)
+  target_link_libraries(_cfmpc PRIVATE cfmpc::mujoco)
+  target_compile_definitions(_cfmpc PRIVATE CFMPC_PYTHON_MUJOCO)
+endif()
 target_compile_options(_cfmpc PRIVATE ${cfmpc_warnings})
 # The package beside the extension in the build tree, so that it imports from there as installed.
 set(cfmpc_python_package_dir ${CMAKE_CURRENT_BINARY_DIR}/cfmpc)
@@ -84,6 +90,10 @@ install(FILES ${cfmpc_python_sources} DESTINATION ${CFMPC_PYTHON_INSTALL_DIR}/cf
 # The C++ side of the tests' comparisons and of benchmarks/bench_update.py (not installed).
 add_executable(cfmpc_python_reference tests/cpp_reference.cpp)
 target_link_libraries(cfmpc_python_reference PRIVATE cfmpc::cfmpc)
+if(TARGET cfmpc::mujoco)
+  target_link_libraries(cfmpc_python_reference PRIVATE cfmpc::mujoco)
+  target_compile_definitions(cfmpc_python_reference PRIVATE CFMPC_PYTHON_MUJOCO)
+endif()
 target_compile_options(cfmpc_python_reference PRIVATE ${cfmpc_warnings})
 
 # The pytest suite, as one ctest test, where pytest is there to run it.

@@ -14,5 +14,8 @@ void bindController(pybind11::module_& m);  // references, ControllerSettings, C
 void bindEstimation(pybind11::module_& m);  // the observers, the contact particle filter and estimator, d̂
 void bindSim(pybind11::module_& m);         // TrueContact, feedback channel, obstacles, plants
 void bindScenario(pybind11::module_& m);    // Scenario, load_scenario, run_scenario
+#ifdef CFMPC_PYTHON_MUJOCO
+void bindMujoco(pybind11::module_& m);      // MujocoPlantSettings, MujocoPlant (built with cfmpc::mujoco only)
+#endif
 
 }  // namespace cfmpc_python

@@ -13,4 +13,7 @@ PYBIND11_MODULE(_cfmpc, m) {
   cfmpc_python::bindEstimation(m);
   cfmpc_python::bindSim(m);
   cfmpc_python::bindScenario(m);
+#ifdef CFMPC_PYTHON_MUJOCO
+  cfmpc_python::bindMujoco(m);
+#endif
 }

@@ -51,3 +51,12 @@ def cpp_estimation_reference():
     """cfmpc_python_reference --estimation: the estimator on the Simulator's readings, link 3 on the box."""
     return _run_reference("--estimation")
 
+
+@pytest.fixture(scope="session")
+def cpp_mujoco_reference():
+    """cfmpc_python_reference --mujoco: the MuJoCo plant's steps under a fixed command."""
+    from reference_inputs import MUJOCO_STEPS
+
+    if not hasattr(cfmpc, "MujocoPlant"):
+        pytest.skip("cfmpc was built without the MuJoCo plant")
+    return _run_reference("--mujoco", MODEL_PATH, MUJOCO_STEPS)

@@ -1,4 +1,4 @@
-// cfmpc_python_reference MODEL [--updates N | --estimation]: the C++ side of the
+// cfmpc_python_reference MODEL [--updates N | --estimation | --mujoco URDF STEPS]: the C++ side of the
 // Python tests and of the binding overhead benchmark, printing JSON (doubles to 17 digits, so that
 // they read back exactly). At fixed inputs (those of python/tests/reference_inputs.py):
 //  - by default, the mass matrix, RNEA torque, forward dynamics, and the command of N Controller
@@ -6,7 +6,9 @@
 //    time per update;
 //  - --estimation: the hold controller driving link 3 onto a box in the built-in Simulator, and the
 //    ProprioceptiveContactEstimator (joint torques and base sensor) on the plant's readings every
-//    period; the last true contact and what the estimator found.
+//    period; the last true contact and what the estimator found;
+//  - --mujoco (where cfmpc::mujoco is built): STEPS periods of the MuJoCo plant under a fixed command
+//    with the flange's link on a small table; every period's state, sensor readings and contacts.
 
 #include <Eigen/Core>
 #include <chrono>
@@ -27,6 +29,9 @@
 #include "cfmpc/mpc/controller.hpp"
 #include "cfmpc/sim/obstacle.hpp"
 #include "cfmpc/sim/simulator.hpp"
+#ifdef CFMPC_PYTHON_MUJOCO
+#include "cfmpc/mujoco/mujoco_plant.hpp"
+#endif
 
 namespace {
 
@@ -126,12 +131,37 @@ int estimation(const std::shared_ptr<const cfmpc::Model>& model, const Eigen::Ve
   return 0;
 }
 
+#ifdef CFMPC_PYTHON_MUJOCO
+// reference_inputs.py's MUJOCO_*: a small table whose top is 2 mm into the flange's link (7) at Q, a fixed
+// command, g(Q) plus a small push on each joint.
+int mujoco(const cfmpc::Model& model, const std::string& urdf, const Eigen::VectorXd& q, int steps) {
+  const int n = model.nq();
+  cfmpc::Data data(model);
+  Eigen::VectorXd push(n);
+  push << 0.5, -1.0, 0.25, 0.75, -0.125, 0.0625, 0.03125;
+  const Eigen::VectorXd command = cfmpc::gravityTorque(model, data, q) + push;
+  const cfmpc::Obstacle table = cfmpc::Obstacle::box("table", Eigen::Vector3d(0.6, 0.0, 0.498), Eigen::Matrix3d::Identity(),
+                                                     Eigen::Vector3d(0.05, 0.05, 0.01), cfmpc::ContactMaterial{1e4, 50.0, 0.0, false});
+  cfmpc::MujocoPlant plant(model, urdf, cfmpc::Environment({table}));
+  plant.reset(q, Eigen::VectorXd::Zero(n));
+  std::cout << "{\"command\":" << json(command) << ",\"steps\":[";
+  for (int k = 0; k < steps; ++k) {
+    const cfmpc::PlantStep& s = plant.step(command);
+    std::cout << (k ? "," : "") << "{\"time\":" << json(s.time) << ",\"q\":" << json(s.q) << ",\"v\":" << json(s.v)
+              << ",\"applied_torque\":" << json(s.report->applied_torque)
+              << ",\"joint_torque\":" << json(s.report->joint_torque)
+              << ",\"base_wrench\":" << json(s.report->base_wrench) << ",\"contacts\":" << json(s.contacts) << "}";
+  }
+  std::cout << "]}\n";
+  return 0;
+}
+#endif
 
 }  // namespace
 
 int main(int argc, char** argv) try {
   if (argc < 2) {
-    std::cerr << "usage: " << argv[0] << " MODEL [--updates N | --estimation]\n";
+    std::cerr << "usage: " << argv[0] << " MODEL [--updates N | --estimation | --mujoco URDF STEPS]\n";
     return 2;
   }
   int updates = 1;
@@ -146,6 +176,15 @@ int main(int argc, char** argv) try {
   a << 0.5, -0.3, 0.2, 0.1, -0.4, 0.3, 0.2;
   tau << 1.0, 20.0, -2.0, 5.0, 0.5, -1.0, 0.2;
   if (argc >= 3 && std::string(argv[2]) == "--estimation") return estimation(model, q);
+  if (argc >= 3 && std::string(argv[2]) == "--mujoco") {
+#ifdef CFMPC_PYTHON_MUJOCO
+    if (argc < 5) throw std::invalid_argument("--mujoco URDF STEPS");
+    return mujoco(*model, argv[3], q, std::stoi(argv[4]));
+#else
+    std::cerr << "cfmpc_python_reference: built without cfmpc::mujoco\n";
+    return 3;
+#endif
+  }
 
   cfmpc::Data data(*model);
   const Eigen::MatrixXd M = cfmpc::crba(*model, data, q);

@@ -53,3 +53,12 @@ def estimation_settings(cfmpc):
     settings.tare_time = 0.15
     return settings
 
+
+# cpp_reference.cpp --mujoco: a small table whose top is 2 mm into the flange's link (7) at Q (its
+# lowest point is at z = 0.506 m), and a fixed command g(Q) + push.
+MUJOCO_STEPS = 20
+MUJOCO_PUSH = np.array([0.5, -1.0, 0.25, 0.75, -0.125, 0.0625, 0.03125])
+
+
+def mujoco_table(cfmpc):
+    return cfmpc.Obstacle.box("table", [0.6, 0.0, 0.498], None, [0.05, 0.05, 0.01], cfmpc.ContactMaterial(1e4, 50.0))
