@@ -8,6 +8,13 @@ The C++ library through pybind11 (the `_cfmpc` extension), with NumPy arrays in 
     run = cfmpc.run_scenario(cfmpc.load_scenario("examples/scenarios/obstacle.yaml", ["duration=0.5"]))
     run.summary.to_dict()["max_contact_force_N"]
 
+A loop of one's own steps a plant (Simulator, or MujocoPlant where cfmpc is built with MuJoCo) and
+may estimate the contacts from the arm's own sensors, as a robot would::
+
+    estimator = cfmpc.ProprioceptiveContactEstimator(model, cfmpc.ProprioceptiveContactEstimatorSettings())
+    step = plant.step(command.torque)
+    feedback = estimator.update(step.time, step.q, step.v, step.joint_torque)  # [cfmpc.ContactFeedback]
+
 Arguments take anything NumPy converts to float64 of the documented shape; a wrong shape, a NaN
 where the kernel has no status to report it, or an argument the C++ library rejects raises
 ValueError with the argument's name (the C++ message for std::invalid_argument).
