@@ -88,6 +88,7 @@ add_library(cfmpc
   src/estimation/disturbance_estimator.cpp
   src/estimation/gravity_parameter_estimator.cpp
   src/estimation/joint_torque_feedback.cpp
+  src/estimation/joint_velocity_filter.cpp
   src/estimation/link_surface.cpp
   src/estimation/momentum_observer.cpp
   src/estimation/nonnegative_least_squares.cpp
@@ -96,6 +97,7 @@ add_library(cfmpc
   src/sim/contact_material.cpp
   src/sim/convex_penetration.cpp
   src/sim/human_hand.cpp
+  src/sim/joint_encoder.cpp
   src/sim/model_errors.cpp
   src/sim/obstacle.cpp
   src/sim/penetration.cpp

@@ -716,7 +716,7 @@ void readDisturbance(const Field& f, const Model& model, Scenario& s) {
 // plant: the engine, its sub-steps, and the model errors only the plant sees (sim/model_errors.hpp).
 void readPlant(const Field& p, const Model& model, Scenario& s) {
   p.expectMap({"engine", "sub_steps", "joint_damping", "armature", "friction_loss", "mass_scale", "link_mass_scale",
-               "payload", "mujoco"});
+               "payload", "mujoco", "sensing"});
   const int n = model.nv();
   if (p.has("engine")) s.plant_engine = p["engine"].choice<PlantEngine>({{"builtin", PlantEngine::Builtin}, {"mujoco", PlantEngine::Mujoco}});
   if (p.has("sub_steps")) s.plant.sub_steps = p["sub_steps"].integerIn(1, PlantSettings::kMaximumSubSteps);
@@ -753,6 +753,26 @@ void readPlant(const Field& p, const Model& model, Scenario& s) {
       const std::string expected = "a number in [" + shortNumber(lowest) + ", " + shortNumber(highest) + "]";
       s.mujoco_impedance = m["impedance"].number(expected);
       if (!(s.mujoco_impedance >= lowest && s.mujoco_impedance <= highest)) m["impedance"].fail(expected);
+    }
+  }
+  if (p.has("sensing")) {
+    const Field sensing = p["sensing"];
+    sensing.expectMap({"resolution", "noise", "velocity_cutoff", "seed"});
+    s.sensed_state = true;
+    if (sensing.has("resolution")) s.encoder.resolution = sensing["resolution"].nonNegative(" rad");
+    if (sensing.has("noise")) s.encoder.noise = sensing["noise"].nonNegative(" rad");
+    if (sensing.has("seed")) {
+      const int seed = sensing["seed"].integer("an integer >= 0");
+      if (seed < 0) sensing["seed"].fail("an integer >= 0");
+      s.encoder.seed = static_cast<std::uint64_t>(seed);
+    }
+    s.velocity_filter.sample_period = s.plant.control_period;
+    if (sensing.has("velocity_cutoff")) {
+      const double nyquist = 0.5 / s.plant.control_period;
+      const std::string expected = "a number in (0, " + shortNumber(nyquist) + "] Hz (the control rate's Nyquist frequency)";
+      s.velocity_filter.cutoff_frequency = sensing["velocity_cutoff"].number(expected);
+      if (!(s.velocity_filter.cutoff_frequency > 0.0 && s.velocity_filter.cutoff_frequency <= nyquist))
+        sensing["velocity_cutoff"].fail(expected);
     }
   }
   // The built-in plant's joint model has viscous damping only (sim/rigid_body_plant.hpp).

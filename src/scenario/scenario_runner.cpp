@@ -82,6 +82,17 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
     settings.sample_period = period;
     joint_torque_feedback.emplace(nv, settings);
   }
+  // What the robot measures of its state: the plant's exact q and q̇, or the encoders' readings and
+  // their filtered difference (plant.sensing).
+  std::optional<JointEncoder> encoder;
+  std::optional<JointVelocityFilter> velocity_filter;
+  if (scenario.sensed_state) {
+    encoder.emplace(nq, scenario.encoder);
+    JointVelocityFilterSettings settings = scenario.velocity_filter;
+    settings.sample_period = period;
+    velocity_filter.emplace(nq, settings);
+    velocity_filter->reset(encoder->read(scenario.initial_q), scenario.initial_v);
+  }
   std::vector<PayloadEstimate> after_tare;
   std::pair<long, long> learning_ticks{0, 0};  // after the tare: learning, all
   const auto update = [&](double t, const Eigen::VectorXd& state, Span<ContactFeedback> feedback) -> const Command& {
@@ -117,9 +128,11 @@ ScenarioSummary runScenario(const Scenario& scenario, Plant& plant, const RunOpt
 
   for (long i = 0; i < ticks; ++i) {
     const double t = static_cast<double>(i) * period;
-    x << step->q, step->v;
+    if (!encoder) x << step->q, step->v;
+    else if (i == 0) x << encoder->last(), velocity_filter->velocity();
+    else x << encoder->read(step->q), velocity_filter->update(encoder->last());
     if (disturbance && i > 0) {
-      disturbance->update(t, step->q, step->v, step->report->joint_torque, step->feedback);
+      disturbance->update(t, x.head(nq), x.tail(nv), step->report->joint_torque, step->feedback);
       // The identified payload into the controller's model, its inertia with it; none: the nominal link.
       if (const int k = disturbance->payload().link; k > 0) {
         const PayloadEstimate& p = disturbance->payload();

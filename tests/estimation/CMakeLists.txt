@@ -16,6 +16,7 @@ cfmpc_add_counting_test(test_estimation_allocation test_estimation_allocation.cp
 cfmpc_add_test(test_estimation_gravity_parameter_estimator test_gravity_parameter_estimator.cpp)
 cfmpc_add_test(test_estimation_disturbance_estimator test_disturbance_estimator.cpp)
 cfmpc_add_test(test_estimation_joint_torque_feedback test_joint_torque_feedback.cpp)
+cfmpc_add_test(test_estimation_joint_velocity_filter test_joint_velocity_filter.cpp)
 
 # The base sensor's observer of the external wrench, and the estimator a robot runs on its sensors.
 cfmpc_add_test(test_estimation_base_wrench_observer test_base_wrench_observer.cpp)

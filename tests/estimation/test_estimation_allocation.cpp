@@ -4,7 +4,8 @@
 // ContactParticleFilter::update over runs with 0, 1 and 2 tracked contacts, the runs that find a
 // contact, drop one, and refuse non-finite input; BaseWrenchObserver::update likewise; and
 // ProprioceptiveContactEstimator::observe / localize with the base sensor (and without), through the
-// tare and after it, with 0, 1 and 2 contacts and refused readings.
+// tare and after it, with 0, 1 and 2 contacts and refused readings; the sensed state's
+// JointEncoder::read (sim/) and JointVelocityFilter::update.
 
 #include <gtest/gtest.h>
 
@@ -22,9 +23,11 @@
 #include "cfmpc/estimation/contact_particle_filter.hpp"
 #include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/estimation/joint_torque_feedback.hpp"
+#include "cfmpc/estimation/joint_velocity_filter.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/estimation/proprioceptive_contact_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
+#include "cfmpc/sim/joint_encoder.hpp"
 #include "support/count_allocations.hpp"
 
 namespace cfmpc {
@@ -77,6 +80,34 @@ TEST(MomentumObserverAllocation, UpdateAllocatesNothing) {
   EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(refused);
   EXPECT_TRUE(accepted);
+  EXPECT_TRUE(std::isfinite(checksum));
+#endif
+}
+
+TEST(SensedStateAllocation, EncoderAndVelocityFilterAllocateNothing) {
+#ifdef CFMPC_TEST_NO_ALLOCATION_COUNTING
+  GTEST_SKIP() << "allocations cannot be counted in this build (see tests/CMakeLists.txt)";
+#else
+  JointEncoder encoder(7, JointEncoderSettings{1.745e-4, 1e-5, 3});
+  JointVelocityFilter filter(7, JointVelocityFilterSettings{});
+  const int samples = 200;
+  Eigen::MatrixXd qs(7, samples);
+  for (int k = 0; k < samples; ++k)
+    for (int i = 0; i < 7; ++i) qs(i, k) = 0.3 * std::sin(3e-3 * k + i);
+  Eigen::VectorXd bad = qs.col(0);
+  bad(4) = std::numeric_limits<double>::quiet_NaN();
+  filter.reset(encoder.read(qs.col(0)), Eigen::VectorXd::Zero(7));
+  long allocations = 0;
+  double checksum = 0.0;
+  {
+    test::CountAllocations counter;
+    for (int k = 1; k < samples; ++k) {
+      if (k == samples / 2) checksum += filter.update(bad).sum() + encoder.read(bad).head(4).sum();
+      checksum += filter.update(encoder.read(qs.col(k))).sum();
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(std::isfinite(checksum));
 #endif
 }

@@ -51,6 +51,31 @@ TEST(ScenarioFigures, ObstacleInRealTimeEmulationStaysBelowTheBarrier) {
   EXPECT_LE(s.max_contact_force_N, 15.0);
 }
 
+// The controller on what a real arm measures (plant.sensing): encoder readings of 1e-5 rad and their
+// difference low-passed at 100 Hz. Every state it was given lies on the encoders' grid and its
+// velocity is not the plant's, yet link 3 leans on the box below the barrier.
+TEST(ScenarioFigures, ObstacleOnEncoderReadingsStaysBelowTheBarrier) {
+  auto overrides = shortObstacle();
+  overrides.push_back("plant.sensing={resolution: 1.0e-5, velocity_cutoff: 100}");
+  const Scenario scenario = loadScenario(kObstacle, overrides);
+  long off_grid = 0, velocity_differs = 0, periods = 0;
+  RunOptions options;
+  options.observer = [&](const PeriodRecord& r) {
+    const Eigen::VectorXd& x = *r.measured_state;
+    for (int i = 0; i < 7; ++i) {
+      const double steps = x(i) / 1e-5;
+      if (std::abs(steps - std::round(steps)) > 1e-6) ++off_grid;
+    }
+    if (r.tick > 0 && (x.tail(7) - r.step->v).norm() > 1e-9) ++velocity_differs;
+    ++periods;
+  };
+  const ScenarioSummary s = runScenario(scenario, options);
+  std::cout << toText(s);  // the figures reached, in the test's log
+  EXPECT_EQ(off_grid, 0);
+  EXPECT_GT(velocity_differs, periods / 2);
+  test::expectObstacleBelowTheBarrier(s);
+}
+
 TEST(ScenarioFigures, HybridReachesThePaperFigures) {
   const ScenarioSummary s = runScenario(loadScenario(kHybrid, shortHybrid()));
   std::cout << toText(s);  // the figures reached, in the test's log

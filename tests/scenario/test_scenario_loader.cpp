@@ -140,6 +140,22 @@ metrics:)"));
   EXPECT_DOUBLE_EQ(s.mujoco_impedance, 0.3);
 }
 
+TEST(ScenarioLoader, ReadsTheSensedState) {
+  const std::string path = writeFile("valid_sensing", kValid);
+  EXPECT_FALSE(loadScenario(path).sensed_state);  // the plant's exact state unless the file asks
+  const Scenario s = loadScenario(path, {"plant={sensing: {resolution: 1.745e-4, noise: 1e-5, velocity_cutoff: 50, seed: 3}}"});
+  EXPECT_TRUE(s.sensed_state);
+  EXPECT_DOUBLE_EQ(s.encoder.resolution, 1.745e-4);
+  EXPECT_DOUBLE_EQ(s.encoder.noise, 1e-5);
+  EXPECT_EQ(s.encoder.seed, 3u);
+  EXPECT_DOUBLE_EQ(s.velocity_filter.cutoff_frequency, 50.0);
+  EXPECT_DOUBLE_EQ(s.velocity_filter.sample_period, s.plant.control_period);
+  const Scenario defaults = loadScenario(path, {"plant={sensing: {}}"});
+  EXPECT_TRUE(defaults.sensed_state);
+  EXPECT_DOUBLE_EQ(defaults.encoder.resolution, 0.0);
+  EXPECT_DOUBLE_EQ(defaults.velocity_filter.cutoff_frequency, JointVelocityFilterSettings{}.cutoff_frequency);
+}
+
 TEST(ScenarioLoader, OverridesChangeTheTreeBeforeConversion) {
   const std::string path = writeFile("valid_with_overrides", kValid);
   const Scenario s = loadScenario(path, {"world.obstacles.0.center.x=0.45", "controller.barrier.form=paper",
@@ -290,6 +306,12 @@ INSTANTIATE_TEST_SUITE_P(
                   "plant.payload.frame", "expected a frame of the model"},
         ErrorCase{"impedance_out_of_range", "metrics:", "plant: {engine: mujoco, mujoco: {impedance: 1.5}}\nmetrics:",
                   "plant.mujoco.impedance", "expected a number in [0.01, 0.99]"},
+        ErrorCase{"negative_encoder_resolution", "metrics:", "plant: {sensing: {resolution: -1e-4}}\nmetrics:",
+                  "plant.sensing.resolution", "expected a finite number >= 0 rad"},
+        ErrorCase{"velocity_cutoff_above_nyquist", "metrics:", "plant: {sensing: {velocity_cutoff: 600}}\nmetrics:",
+                  "plant.sensing.velocity_cutoff", "expected a number in (0, 500] Hz (the control rate's Nyquist frequency)"},
+        ErrorCase{"unknown_sensing_key", "metrics:", "plant: {sensing: {cutoff: 100}}\nmetrics:", "plant.sensing.cutoff",
+                  "expected one of resolution, noise, velocity_cutoff, seed"},
         ErrorCase{"unknown_feedback_mode", "metrics:", "feedback: {mode: sensors}\nmetrics:", "feedback.mode",
                   "expected one of estimator, ground_truth, proprioceptive"},
         ErrorCase{"observer_gain_too_high", "metrics:", "feedback: {mode: proprioceptive, proprioceptive: {observer_gain: 2000}}\nmetrics:",

@@ -1,4 +1,5 @@
 cfmpc_add_test(test_sim_penetration test_penetration.cpp)
+cfmpc_add_test(test_sim_joint_encoder test_joint_encoder.cpp)
 cfmpc_add_test(test_sim_rigid_body_plant test_rigid_body_plant.cpp)
 cfmpc_add_test(test_sim_contact_feedback_channel test_contact_feedback_channel.cpp)
 cfmpc_add_test(test_sim_simulator test_simulator.cpp)

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "cfmpc/estimation/disturbance_estimator.hpp"
+#include "cfmpc/estimation/joint_velocity_filter.hpp"
 #include "cfmpc/estimation/joint_torque_feedback.hpp"
 #include "cfmpc/scenario/gravity_calibration.hpp"
 #include "cfmpc/mpc/controller.hpp"
@@ -32,6 +33,7 @@
 #include "cfmpc/mujoco/mujoco_plant_settings.hpp"
 #include "cfmpc/sim/contact_material.hpp"
 #include "cfmpc/sim/human_hand.hpp"
+#include "cfmpc/sim/joint_encoder.hpp"
 #include "cfmpc/sim/obstacle.hpp"
 #include "cfmpc/sim/plant_settings.hpp"
 
@@ -96,6 +98,12 @@ struct Scenario {
   // (feedback.*). A material whose file gives no friction_coefficient is frictionless on both.
   PlantEngine plant_engine = PlantEngine::Builtin;
   PlantSettings plant;
+  // plant.sensing: the controller and the offset-free estimate get the encoders' readings and their
+  // filtered difference (sim/joint_encoder.hpp, estimation/joint_velocity_filter.hpp) instead of the
+  // plant's exact q and q̇; the metrics keep the truth. Without the key: the exact state.
+  bool sensed_state = false;
+  JointEncoderSettings encoder;
+  JointVelocityFilterSettings velocity_filter;
   // The offset-free MPC (`disturbance`): the robot's loop estimates the torque the controller's model
   // does not explain from the state and the applied torque, and the controller predicts with it.
   bool disturbance_estimation = false;
