@@ -3,6 +3,10 @@ distributions, each run with and without contact feedback, judged and tabled.
 
     /usr/bin/python3 scripts/rigid-contact-campaign.py [--build build] [--out out/rigid-campaign]
                      [--n 200] [--seed 1] [--jobs 2] [--plants builtin,mujoco]
+                     [--sensing '{resolution: 1.0e-5}']
+
+--sensing gives every run (with and without feedback) the controller the encoders' readings and their
+filtered difference (the scenario key plant.sensing) instead of the plant's exact state.
 
 The draws, per run:
 - the box's true stiffness k, log-uniform in 1e3..1e7 N/m;
@@ -51,7 +55,7 @@ def draw(rng, index, plants):
     }
 
 
-def overrides(run, sub_steps):
+def overrides(run, sub_steps, sensing):
     end = LINE_START + (LINE_END - LINE_START) / run["speed"]
     center = [c + o for c, o in zip(CENTER, run["offset"])]
     sets = [
@@ -66,20 +70,20 @@ def overrides(run, sub_steps):
         f"feedback.mode={run['feedback']}",
         f"feedback.seed={run['feedback_seed']}",
         f"plant.sub_steps={sub_steps}",
-    ]
+    ] + ([f"plant.sensing={sensing}"] if sensing else [])
     args = []
     for s in sets:
         args += ["--set", s]
     return args + ["--plant", run["plant"]]
 
 
-def execute(build, out, run, feedback):
+def execute(build, out, run, feedback, sensing):
     name = f"run{run['index']:03d}" + ("" if feedback else "_no_feedback")
     directory = os.path.join(out, name)
     sub_steps = 10
     for _ in range(3):
         command = [os.path.join(build, "cfmpc_scenario"), SCENARIO, "--no-plots", "--out", directory]
-        command += overrides(run, sub_steps) + ([] if feedback else ["--no-contact-feedback"])
+        command += overrides(run, sub_steps, sensing) + ([] if feedback else ["--no-contact-feedback"])
         result = subprocess.run(command, capture_output=True, text=True)
         needed = re.search(r"to at least (\d+)", result.stderr)
         if result.returncode != 0 and needed:
@@ -128,6 +132,7 @@ def main():
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--plants", default="builtin,mujoco")
+    parser.add_argument("--sensing", default="", help="plant.sensing for every run, e.g. '{resolution: 1.0e-5}'")
     a = parser.parse_args()
     os.chdir(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
     plants = a.plants.split(",")
@@ -135,9 +140,10 @@ def main():
     runs = [draw(rng, i, plants) for i in range(a.n)]
     os.makedirs(a.out, exist_ok=True)
     with ThreadPoolExecutor(max_workers=a.jobs) as pool:
-        with_feedback = list(pool.map(lambda r: execute(a.build, a.out, r, True), runs))
-        without = list(pool.map(lambda r: execute(a.build, a.out, r, False), runs))
-    lines = [f"Seed {a.seed}, {a.n} runs, plants {a.plants}.", "",
+        with_feedback = list(pool.map(lambda r: execute(a.build, a.out, r, True, a.sensing), runs))
+        without = list(pool.map(lambda r: execute(a.build, a.out, r, False, a.sensing), runs))
+    state = f"the encoders' readings (plant.sensing={a.sensing})" if a.sensing else "the exact state"
+    lines = [f"Seed {a.seed}, {a.n} runs, plants {a.plants}, the controller on {state}.", "",
              "| run | plant | k [N/m] | zeta | d [N s/m] | speed | box offset [cm] | rpy [deg] | feedback | after impact [N] | max [N] (without) | verdict |",
              "|" + "---|" * 12]
     passed, worst = 0, None
