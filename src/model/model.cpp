@@ -33,6 +33,12 @@ int Model::frameIndex(const std::string& frame_name) const {
                               "' (frames: " + joinNames(frames_) + ")");
 }
 
+int Model::tipFrameIndex() const {
+  for (size_t k = frames_.size(); k-- > 0;)
+    if (frames_[k].link == nq()) return static_cast<int>(k);
+  return static_cast<int>(frames_.size()) - 1;  // not reached: every link has its own frame
+}
+
 bool Model::hasFrame(const std::string& frame_name) const {
   for (const Frame& f : frames_)
     if (f.name == frame_name) return true;

@@ -9,6 +9,7 @@ namespace cfmpc {
 ContactOcp::ContactOcp(std::shared_ptr<const Model> model, const ContactOcpSettings& settings)
     : model_(std::move(model)), settings_(settings) {
   if (!model_) throw std::invalid_argument("ContactOcp: null model");
+  settings_.end_effector_frame = detail::endEffectorFrame(*model_, settings_.end_effector_frame);
   if (settings_.horizon < 1)
     throw std::invalid_argument("ContactOcp: horizon T must be ≥ 1, got " + std::to_string(settings_.horizon));
   contacts_ = std::make_shared<ContactSet>(model_->nq());

@@ -411,9 +411,8 @@ void readController(const Field& f, const Model& model, Scenario& s) {
   if (f.has("end_effector_frame")) {
     o.end_effector_frame = f["end_effector_frame"].text("a frame name");
     if (!model.hasFrame(o.end_effector_frame)) f["end_effector_frame"].fail("a frame of the model '" + model.name() + "'");
-  } else if (!model.hasFrame(o.end_effector_frame)) {
-    f.optional("end_effector_frame")
-        .fail("a frame of the model '" + model.name() + "' (the default '" + o.end_effector_frame + "' is not one)");
+  } else {
+    o.end_effector_frame = model.frame(model.tipFrameIndex()).name;  // the chain's tip, e.g. its flange
   }
   c.solver.max_iterations = f["solver_iterations"].integerIn(1, kMaxSolverIterations);
   c.environment_stiffness = f["environment_stiffness"].positive(" N/m");

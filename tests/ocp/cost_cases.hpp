@@ -74,7 +74,7 @@ inline std::ostream& operator<<(std::ostream& os, const CostCase& c) { return os
 // is then exactly `angle`, whatever q.
 inline PrepareReference orientationAt(double angle) {
   return [angle](Cost& cost, const Model& model, const Data& kinematics, std::mt19937& rng) {
-    const Eigen::Matrix3d R = framePlacement(model, kinematics, model.frameIndex(kEndEffectorFrame)).rotation;
+    const Eigen::Matrix3d R = framePlacement(model, kinematics, model.tipFrameIndex()).rotation;
     Eigen::Matrix3d target = R * so3::exp(angle * randomUnit(rng));
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(target, Eigen::ComputeFullU | Eigen::ComputeFullV);
     target = svd.matrixU() * svd.matrixV().transpose();  // orthogonal to rounding, for setReference's check
@@ -101,14 +101,14 @@ inline std::vector<CostCase> costCases() {
   const auto position = [](const Model& m) { return std::make_unique<FramePositionCost>(m, 2.0); };
   cases.push_back({"frame_position", position,
                    [](Cost& cost, const Model& model, const Data& kinematics, std::mt19937& rng) {
-                     const Eigen::Vector3d p = framePlacement(model, kinematics, model.frameIndex(kEndEffectorFrame)).translation;
+                     const Eigen::Vector3d p = framePlacement(model, kinematics, model.tipFrameIndex()).translation;
                      static_cast<FramePositionCost&>(cost).setReference(p + 0.1 * randomUnit(rng));
                    },
                    {}, {}});
   cases.push_back({"frame_position_at_target", position,
                    [](Cost& cost, const Model& model, const Data& kinematics, std::mt19937&) {
                      static_cast<FramePositionCost&>(cost).setReference(
-                         framePlacement(model, kinematics, model.frameIndex(kEndEffectorFrame)).translation);
+                         framePlacement(model, kinematics, model.tipFrameIndex()).translation);
                    },
                    {}, {}});
 

@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "cost_cases.hpp"
+#include "cfmpc/ocp/contact_ocp.hpp"
 #include "cfmpc/ocp/numdiff_cost.hpp"
 #include "support/finite_difference.hpp"
 
@@ -383,6 +384,24 @@ TEST(ContactForceRegulation, SelectsDirectionsAndLinkSlots) {
   EXPECT_EQ(data->residual_dq.row(18), manual.node().contacts[1].force_dq.row(0));
 }
 
+// Without a frame name the end-effector terms and the OCP take the model's tip frame, the last frame on
+// link n: each arm's flange, and the test chain's tool tip (two fixed links past its last joint).
+TEST(FrameCosts, WithoutAFrameNameTheyTakeTheModelsTipFrame) {
+  const std::pair<std::string, std::string> cases[] = {{CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_flange"},
+                                                       {CFMPC_MODEL_DIR "/iiwa14.urdf", "iiwa_flange"},
+                                                       {CFMPC_TEST_MODEL_DIR "/test_chain.urdf", "tool_tip"}};
+  for (const auto& [urdf, tip] : cases) {
+    const auto model = std::make_shared<const Model>(loadUrdf(urdf));
+    EXPECT_EQ(model->frame(model->tipFrameIndex()).name, tip);
+    EXPECT_EQ(FramePositionCost(*model, 1.0).name(), "frame_position(" + tip + ")");
+    EXPECT_EQ(FrameOrientationCost(*model, 1.0).name(), "frame_orientation(" + tip + ")");
+    ContactOcpSettings settings;
+    settings.running.position = settings.terminal.position = 1.0;
+    const ContactOcp ocp(model, settings);
+    EXPECT_EQ(ocp.settings().end_effector_frame, tip);
+  }
+}
+
 // Eq. (13): r = log(R_fᵀ R_des), so R_des = R_f exp(θ a) gives r = θ a, not −θ a.
 TEST(FrameOrientation, ResidualIsLogOfFrameTransposeTimesTarget) {
   const Model& model = test::lwr();
@@ -470,9 +489,9 @@ TEST(CostArguments, AreCheckedWithMessagesNamingTheValue) {
   expectInvalidArgument([&] { JointPostureCost(model, -0.5, Eigen::VectorXd::Zero(7)); }, {"joint_posture", "-0.5"});
   expectInvalidArgument([&] { FramePositionCost(model, 1.0, "no_such_frame"); }, {"frame_position(no_such_frame)", "no_such_frame", "lwr_flange"});
   expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, "tool0"); }, {"frame_orientation(tool0)", "tool0"});
-  expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, kEndEffectorFrame, 2.0 * Eigen::Matrix3d::Identity()); },
+  expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, "lwr_flange", 2.0 * Eigen::Matrix3d::Identity()); },
                         {"frame_orientation", "not a rotation"});
-  expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, kEndEffectorFrame, -Eigen::Matrix3d::Identity()); },
+  expectInvalidArgument([&] { FrameOrientationCost(model, 1.0, "lwr_flange", -Eigen::Matrix3d::Identity()); },
                         {"frame_orientation", "det R = -1"});
   expectInvalidArgument([&] { FramePositionCost(model, 1.0).setReference(Eigen::Vector3d(0.0, nan, 0.0)); },
                         {"frame_position", "reference position", "nan"});

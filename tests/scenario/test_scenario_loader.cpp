@@ -338,21 +338,15 @@ TEST(ScenarioLoader, OverrideErrorsNameTheKey) {
   EXPECT_NE(bad.find("with --set overrides"), std::string::npos) << bad;
 }
 
-// The controller's default end-effector frame is the LWR's; another model must name its own.
-TEST(ScenarioLoader, DefaultEndEffectorFrameMissingFromTheModel) {
-  std::string text = replaced(kValid, kModelLine, "model: " CFMPC_TEST_MODEL_DIR "/test_chain.urdf");
-  text = replaced(text, "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]", "initial_q: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
-  const std::string path = writeFile("default_frame", text);
-  try {
-    loadScenario(path);
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    const std::string message = e.what();
-    RecordProperty("message", message);
-    EXPECT_NE(message.find(path + ": key 'controller.end_effector_frame': expected a frame of the model"), std::string::npos)
-        << message;
-    EXPECT_NE(message.find("the default 'lwr_flange' is not one"), std::string::npos) << message;
-  }
+// Without end_effector_frame the controller takes the model's tip frame (Model::tipFrameIndex): the
+// LWR's flange for the LWR, and the iiwa's for the iiwa (with its posture: q2, q4, q6 negated).
+TEST(ScenarioLoader, DefaultEndEffectorFrameIsTheModelsTip) {
+  EXPECT_EQ(loadScenario(writeFile("default_frame_lwr", kValid)).controller.ocp.end_effector_frame, "lwr_flange");
+  std::string text = replaced(kValid, kModelLine, "model: " CFMPC_MODEL_DIR "/iiwa14.urdf");
+  text = replaced(text, "initial_q: [0.0, -0.4, 0.0, 1.4, 0.0, -0.6, 0.0]", "initial_q: [0.0, 0.4, 0.0, -1.4, 0.0, 0.6, 0.0]");
+  text = replaced(text, "links: [1, 2, lwr_link_3]", "links: [1, 2, iiwa_link_3]");
+  const Scenario s = loadScenario(writeFile("default_frame_iiwa", text));
+  EXPECT_EQ(s.controller.ocp.end_effector_frame, "iiwa_flange");
 }
 
 // A model that exists but is not a valid URDF: the URDF loader's message, under the scenario's name.

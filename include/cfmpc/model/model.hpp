@@ -73,6 +73,10 @@ class Model {
   int linkIndex(const std::string& link_name) const;
   int frameIndex(const std::string& frame_name) const;
   bool hasFrame(const std::string& frame_name) const;
+  // The frame at the chain's tip: the last frame on link n (from loadUrdf, the tip link or the last
+  // link fixed to it, a flange such as lwr_flange or iiwa_flange). The end-effector frame of the
+  // costs and the controller where none is named.
+  int tipFrameIndex() const;
 
   // Notes from loading that change nothing in the dynamics (e.g. mesh collision geometry skipped).
   const std::vector<std::string>& notes() const { return notes_; }

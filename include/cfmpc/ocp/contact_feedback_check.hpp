@@ -31,7 +31,8 @@ struct ContactFeedbackLimits {
   // (MCP-EP: 0.01 N RMSE for one contact, 2 N for two); such feedback builds no spring, as if the
   // link were free, instead of dividing by a vanishing norm.
   double minimum_force = 0.5;
-  // Above this |λ̃| [N] the feedback is taken as a sensor fault (the LWR's payload is 7 kg).
+  // Above this |λ̃| [N] the feedback is taken as a sensor fault (far above a payload's weight: the
+  // LWR's rated 7 kg, the iiwa 14's 14 kg).
   double maximum_force = 500.0;
   // r̃ may lie at most this far [m] from the surface of the link's collision shapes (estimation
   // error and the shapes' own roughness). A link without collision shapes cannot be checked.

@@ -55,7 +55,7 @@ struct ContactOcpSettings {
   int horizon = 5;              // T
   double time_step = 0.025;     // Δt [s]
   EulerIntegrator integrator = EulerIntegrator::Explicit;  // see ContactDynamicsAction
-  std::string end_effector_frame = "lwr_flange";
+  std::string end_effector_frame;  // f of eq. (14); empty: the model's tip frame (Model::tipFrameIndex)
   MotionWeights running;
   MotionWeights terminal;
   double control_weight = 0.0;  // c_u of c_u‖u − u₀‖²

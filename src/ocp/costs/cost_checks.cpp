@@ -29,6 +29,10 @@ void requireSize(const std::string& cost, const char* what, Eigen::Index actual,
                                 std::to_string(actual));
 }
 
+std::string endEffectorFrame(const Model& model, const std::string& frame) {
+  return frame.empty() ? model.frame(model.tipFrameIndex()).name : frame;
+}
+
 int costFrameIndex(const std::string& cost, const Model& model, const std::string& frame) {
   try {
     return model.frameIndex(frame);

@@ -6,7 +6,7 @@ namespace cfmpc {
 
 FrameOrientationCost::FrameOrientationCost(const Model& model, double weight, const std::string& frame,
                                            const Eigen::Matrix3d& reference)
-    : Cost("frame_orientation(" + frame + ")", weight, 3), frame_index_(detail::costFrameIndex(name(), model, frame)) {
+    : Cost("frame_orientation(" + detail::endEffectorFrame(model, frame) + ")", weight, 3), frame_index_(detail::costFrameIndex(name(), model, detail::endEffectorFrame(model, frame))) {
   setReference(reference);
 }
 

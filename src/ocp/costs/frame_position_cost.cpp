@@ -6,7 +6,7 @@ namespace cfmpc {
 
 FramePositionCost::FramePositionCost(const Model& model, double weight, const std::string& frame,
                                      const Eigen::Vector3d& reference)
-    : Cost("frame_position(" + frame + ")", weight, 3), frame_(model.frame(detail::costFrameIndex(name(), model, frame))) {
+    : Cost("frame_position(" + detail::endEffectorFrame(model, frame) + ")", weight, 3), frame_(model.frame(detail::costFrameIndex(name(), model, detail::endEffectorFrame(model, frame)))) {
   setReference(reference);
 }
 

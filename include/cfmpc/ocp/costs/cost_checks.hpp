@@ -13,10 +13,11 @@
 
 namespace cfmpc {
 
-// The LWR IV+ flange (models/lwr4plus.urdf): the end effector of the paper's eq. (14).
-inline constexpr const char* kEndEffectorFrame = "lwr_flange";
-
 namespace detail {
+
+// The end-effector frame of eq. (14) by name: `frame`, or the model's tip frame if it is empty
+// (Model::tipFrameIndex: lwr_flange on the LWR, iiwa_flange on the iiwa).
+std::string endEffectorFrame(const Model& model, const std::string& frame);
 
 // x with all 17 significant digits, so that a message shows the value that failed.
 std::string formatNumber(double x);

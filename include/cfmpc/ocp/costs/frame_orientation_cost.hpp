@@ -26,8 +26,9 @@ struct FrameOrientationCostData : CostData {
 
 class FrameOrientationCost : public Cost {
  public:
-  // Throws std::invalid_argument naming the frame if the model has none of that name.
-  FrameOrientationCost(const Model& model, double weight, const std::string& frame = kEndEffectorFrame,
+  // `frame` empty: the model's tip frame (Model::tipFrameIndex). Throws std::invalid_argument naming
+  // the frame if the model has none of that name.
+  FrameOrientationCost(const Model& model, double weight, const std::string& frame = "",
                        const Eigen::Matrix3d& reference = Eigen::Matrix3d::Identity());
 
   // R_des, world frame. Throws std::invalid_argument if it is not a rotation to 1e-9.

@@ -15,8 +15,9 @@ namespace cfmpc {
 
 class FramePositionCost : public Cost {
  public:
-  // Throws std::invalid_argument naming the frame if the model has none of that name.
-  FramePositionCost(const Model& model, double weight, const std::string& frame = kEndEffectorFrame,
+  // `frame` empty: the model's tip frame (Model::tipFrameIndex). Throws std::invalid_argument naming
+  // the frame if the model has none of that name.
+  FramePositionCost(const Model& model, double weight, const std::string& frame = "",
                     const Eigen::Vector3d& reference = Eigen::Vector3d::Zero());
 
   // p_des, world frame.
