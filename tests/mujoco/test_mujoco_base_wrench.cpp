@@ -36,14 +36,15 @@
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/mujoco/mujoco_plant.hpp"
+#include "support/arms.hpp"
 #include "support/finite_difference.hpp"
 
 namespace cfmpc {
 namespace {
 
+using test::Arm;
 using test::relativeError;
 
-const char* const kUrdf = CFMPC_MODEL_DIR "/lwr4plus.urdf";
 const Eigen::VectorXd kPose = (Eigen::VectorXd(7) << 0.0, 0.5, 0.0, -1.2, 0.0, 0.6, 0.0).finished();
 constexpr double kTolerance = 1e-9;
 constexpr int kStates = 20;
@@ -176,16 +177,19 @@ MujocoPlantSettings withJointErrors(int sub_steps) {
 
 // Free motion from states near kPose moving at up to 1.5 rad/s per joint, under g(q) plus up to
 // 20 N m, with damping, armature, friction loss and a mass error: one sub-step, then ten.
-TEST(MujocoBaseWrench, FreeMotionIsCfmpcsNewtonEulerOnMujocosData) {
+// On each arm (tests/support/arms.hpp), as are the two tests below.
+class MujocoBaseWrenchOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(MujocoBaseWrenchOnEachArm, FreeMotionIsCfmpcsNewtonEulerOnMujocosData) {
   for (const int sub_steps : {1, 10}) {
-    MujocoPlant plant(loadUrdf(kUrdf), kUrdf, Environment(), {}, withJointErrors(sub_steps));
+    MujocoPlant plant(*GetParam().model(), GetParam().urdf, Environment(), {}, withJointErrors(sub_steps));
     NewtonEulerOfMujoco expected(plant);
     Data data(expected.model());
     std::mt19937 random(3);
     std::uniform_real_distribution<double> offset(-0.4, 0.4), speed(-1.5, 1.5), torque(-20.0, 20.0);
     Comparison c;
     for (int s = 0; s < kStates; ++s) {
-      Eigen::VectorXd q0 = kPose, v0(7);
+      Eigen::VectorXd q0 = GetParam().carried(kPose), v0(7);
       for (int i = 0; i < 7; ++i) q0(i) += offset(random), v0(i) = speed(random);
       Eigen::VectorXd command = gravityTorque(expected.model(), data, q0);
       for (int i = 0; i < 7; ++i) command(i) += torque(random);
@@ -202,11 +206,12 @@ TEST(MujocoBaseWrench, FreeMotionIsCfmpcsNewtonEulerOnMujocosData) {
 
 // Link 6's sphere pressed 2 mm into a pad with friction (μ = 1) while the arm moves over it: the
 // contact forces MuJoCo's solver applies, normal and tangential, enter as the point forces they are.
-TEST(MujocoBaseWrench, AgainstAPadWithFrictionIsCfmpcsNewtonEulerWithTheContactForces) {
-  const Model model = loadUrdf(kUrdf);
+TEST_P(MujocoBaseWrenchOnEachArm, AgainstAPadWithFrictionIsCfmpcsNewtonEulerWithTheContactForces) {
+  const Model& model = *GetParam().model();
   Data data(model);
   Eigen::VectorXd q(7);
   q << 0.0, 0.6, 0.0, -1.2, 0.0, -1.8, 0.0;  // the wrist lowest, as in MujocoPlantContact
+  q = GetParam().carried(q);
   forwardKinematics(model, data, q);
   const double radius = model.link(6).collision_shapes.at(0).radius;
   const Eigen::Vector3d lowest = data.link_placement[6].translation - Eigen::Vector3d(0, 0, radius);
@@ -220,7 +225,7 @@ TEST(MujocoBaseWrench, AgainstAPadWithFrictionIsCfmpcsNewtonEulerWithTheContactF
   for (const int sub_steps : {1, 10}) {
     MujocoPlantSettings settings;
     settings.plant.sub_steps = sub_steps;
-    MujocoPlant plant(model, kUrdf, environment, {}, settings);
+    MujocoPlant plant(model, GetParam().urdf, environment, {}, settings);
     NewtonEulerOfMujoco expected(plant);
     std::mt19937 random(4);
     std::uniform_real_distribution<double> speed(-0.3, 0.3), torque(-5.0, 5.0);
@@ -243,10 +248,10 @@ TEST(MujocoBaseWrench, AgainstAPadWithFrictionIsCfmpcsNewtonEulerWithTheContactF
 }
 
 // At rest under MuJoCo's own g(q): the robot presses on its mount with its whole weight (the base
-// body's 1.21 kg included) at its centre of mass, MuJoCo's subtree centre of mass.
-TEST(MujocoBaseWrench, AtRestTheForceIsTheTotalWeight) {
-  const Model model = loadUrdf(kUrdf);
-  MujocoPlant plant(model, kUrdf, Environment());
+// body's 1.21 kg included, on the LWR) at its centre of mass, MuJoCo's subtree centre of mass.
+TEST_P(MujocoBaseWrenchOnEachArm, AtRestTheForceIsTheTotalWeight) {
+  const Model& model = *GetParam().model();
+  MujocoPlant plant(model, GetParam().urdf, Environment());
   const mjModel* m = plant.mujocoModel();
   const int root = m->body_rootid[plant.bodyOfLink(1)];
   double urdf_mass = 0.0;
@@ -256,7 +261,7 @@ TEST(MujocoBaseWrench, AtRestTheForceIsTheTotalWeight) {
   std::uniform_real_distribution<double> offset(-0.4, 0.4);
   double worst = 0.0;
   for (int s = 0; s < kStates; ++s) {
-    Eigen::VectorXd q = kPose;
+    Eigen::VectorXd q = GetParam().carried(kPose);
     for (int i = 0; i < 7; ++i) q(i) += offset(random);
     plant.reset(q, Eigen::VectorXd::Zero(7));
     const Eigen::VectorXd gravity = Eigen::Map<const Eigen::VectorXd>(plant.mujocoData()->qfrc_bias, 7);
@@ -270,6 +275,8 @@ TEST(MujocoBaseWrench, AtRestTheForceIsTheTotalWeight) {
   std::printf("MuJoCo base wrench at rest: largest relative disagreement with (m g; m c x g) %.3g\n", worst);
   EXPECT_LE(worst, kTolerance);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, MujocoBaseWrenchOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 }  // namespace
 }  // namespace cfmpc

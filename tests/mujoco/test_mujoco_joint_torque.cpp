@@ -5,7 +5,8 @@
 //     p(t1) − p(t0) = ∫ (τ_J + β) dt,    p = M(q) v,  β = Cᵀ(q, v) v − g(q)  (nominal model),
 // over one control period of free motion under a constant command. The armature's rotor torque and
 // the friction loss are on the motor side of the sensor: were they missing from τ_J (or τ_J the
-// command) the balance would be off by A q̈ and F, far above the tolerance.
+// command) the balance would be off by A q̈ and F, far above the tolerance. On each arm
+// (tests/support/arms.hpp).
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -20,11 +21,13 @@
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/mujoco/mujoco_plant.hpp"
+#include "support/arms.hpp"
 
 namespace cfmpc {
 namespace {
 
-const char* const kUrdf = CFMPC_MODEL_DIR "/lwr4plus.urdf";
+using test::Arm;
+
 const Eigen::VectorXd kPose = (Eigen::VectorXd(7) << 0.0, 0.5, 0.0, -1.2, 0.0, 0.6, 0.0).finished();
 constexpr int kStates = 20;
 
@@ -38,10 +41,10 @@ struct Balance {
 // kStates periods, each from its own state near kPose (away from the position limits) moving at
 // 0.5–1.5 rad/s per joint (so that friction loss slides and never sticks in 1 ms), under
 // g(q0) plus a random constant torque. Fixed seed.
-Balance balance(const MujocoPlantSettings& settings) {
-  const Model model = loadUrdf(kUrdf);
+Balance balance(const Arm& arm, const MujocoPlantSettings& settings) {
+  const Model& model = *arm.model();
   Data data(model);
-  MujocoPlant plant(model, kUrdf, Environment(), {}, settings);
+  MujocoPlant plant(model, arm.urdf, Environment(), {}, settings);
   std::mt19937 random(5);
   std::uniform_real_distribution<double> offset(-0.3, 0.3), speed(0.5, 1.5), torque(-10.0, 10.0);
   std::bernoulli_distribution sign;
@@ -49,7 +52,7 @@ Balance balance(const MujocoPlantSettings& settings) {
   Balance b;
   Eigen::VectorXd beta0(7), beta1(7), coriolis(7);
   for (int s = 0; s < kStates; ++s) {
-    Eigen::VectorXd q0 = kPose, v0(7), command(7);
+    Eigen::VectorXd q0 = arm.carried(kPose), v0(7), command(7);
     for (int i = 0; i < 7; ++i) {
       q0(i) += offset(random);
       v0(i) = (sign(random) ? 1.0 : -1.0) * speed(random);
@@ -92,15 +95,17 @@ std::string show(const Eigen::ArrayXd& a) {
   return out;
 }
 
-TEST(MujocoJointTorque, BalancesTheNominalMomentumWithJointModelErrors) {
+class MujocoJointTorque : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(MujocoJointTorque, BalancesTheNominalMomentumWithJointModelErrors) {
   MujocoPlantSettings settings;
   settings.plant.model_errors.joint_damping = (Eigen::VectorXd(7) << 4.0, 4.0, 2.0, 2.0, 1.0, 1.0, 0.5).finished();
   settings.plant.model_errors.armature = (Eigen::VectorXd(7) << 0.4, 0.4, 0.2, 0.2, 0.1, 0.1, 0.05).finished();
   settings.plant.model_errors.friction_loss = (Eigen::VectorXd(7) << 1.5, 1.5, 1.0, 1.0, 0.5, 0.5, 0.3).finished();
-  const Balance coarse = balance(settings);  // 10 sub-steps, h = 0.1 ms
+  const Balance coarse = balance(GetParam(), settings);  // 10 sub-steps, h = 0.1 ms
   MujocoPlantSettings fine_settings = settings;
   fine_settings.plant.sub_steps = 100;             // h = 10 µs
-  const Balance fine = balance(fine_settings);
+  const Balance fine = balance(GetParam(), fine_settings);
   std::printf("momentum balance, worst per joint [N m]\n  h = 0.1 ms:          %s\n  h = 10 us:           %s\n"
               "  command for tau_J:   %s\n  h D |qdd| (h = 0.1 ms): %s\n  least A |qdd|:       %s\n",
               show(coarse.worst).c_str(), show(fine.worst).c_str(), show(coarse.worst_command).c_str(),
@@ -126,6 +131,8 @@ TEST(MujocoJointTorque, BalancesTheNominalMomentumWithJointModelErrors) {
   // run's residual on every joint (and friction loss is at least 0.3 N m on every joint).
   EXPECT_GT((coarse.least_armature / (fine.worst + 1e-6)).minCoeff(), 10.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, MujocoJointTorque, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 }  // namespace
 }  // namespace cfmpc

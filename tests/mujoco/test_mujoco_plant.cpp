@@ -2,7 +2,7 @@
 // every link and of the flange, and g(q), at random configurations; the model errors as MuJoCo
 // applies them against withMassErrors; a resting contact's force (its sign, its point) and the
 // stiffness MuJoCo's contact gives quasi-statically against the material's (mujocoContactParameters);
-// and the plant's handling of bad commands and settings.
+// and the plant's handling of bad commands and settings. On each arm (tests/support/arms.hpp).
 //
 // Tolerances: 1e-9 for poses and g(q), which depend on the joint placements, masses and centres of
 // mass that MuJoCo keeps exactly (its rotational inertias are not: test_against_mujoco.cpp). 1 % for
@@ -15,20 +15,22 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/mujoco/mujoco_plant.hpp"
+#include "support/arms.hpp"
 #include "support/finite_difference.hpp"
 #include "support/random_states.hpp"
 
 namespace cfmpc {
 namespace {
 
+using test::Arm;
 using test::relativeError;
 
-const char* const kUrdf = CFMPC_MODEL_DIR "/lwr4plus.urdf";
 constexpr int kStates = 50;
 
 Eigen::Vector3d bodyPosition(const mjData* d, int body) { return {d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]}; }
@@ -40,16 +42,18 @@ Eigen::VectorXd gravityOf(const MujocoPlant& plant) {
   return Eigen::Map<const Eigen::VectorXd>(plant.mujocoData()->qfrc_bias, plant.model().nv());
 }
 
-class MujocoPlantImport : public ::testing::Test {
+class MujocoPlantImport : public ::testing::TestWithParam<Arm> {
  protected:
-  Model model_ = loadUrdf(kUrdf);
+  const std::string kUrdf = GetParam().urdf;
+  const Model& model_ = *GetParam().model();
   Data data_{model_};
 };
 
-TEST_F(MujocoPlantImport, LinkAndFlangePosesAgreeWithCfmpc) {
+TEST_P(MujocoPlantImport, LinkAndFlangePosesAgreeWithCfmpc) {
   MujocoPlant plant(model_, kUrdf, Environment());
-  const int flange_frame = model_.frameIndex("lwr_flange");
-  const int flange_body = mj_name2id(plant.mujocoModel(), mjOBJ_BODY, "lwr_flange");
+  const std::string& flange_name = GetParam().end_effector_frame;
+  const int flange_frame = model_.frameIndex(flange_name);
+  const int flange_body = mj_name2id(plant.mujocoModel(), mjOBJ_BODY, flange_name.c_str());
   ASSERT_GE(flange_body, 0);
   test::RandomStates random(model_, 7);
   double position_error = 0.0, rotation_error = 0.0;
@@ -70,7 +74,7 @@ TEST_F(MujocoPlantImport, LinkAndFlangePosesAgreeWithCfmpc) {
   EXPECT_LE(rotation_error, 1e-9);
 }
 
-TEST_F(MujocoPlantImport, GravityTorqueAgreesWithCfmpc) {
+TEST_P(MujocoPlantImport, GravityTorqueAgreesWithCfmpc) {
   MujocoPlant plant(model_, kUrdf, Environment());
   test::RandomStates random(model_, 8);
   double error = 0.0;
@@ -84,11 +88,11 @@ TEST_F(MujocoPlantImport, GravityTorqueAgreesWithCfmpc) {
 
 // The plant's mass errors, applied by MuJoCo to its bodies, against the same errors applied by
 // withMassErrors to cfmpc's model: two implementations of one change.
-TEST_F(MujocoPlantImport, MassErrorsAgreeWithWithMassErrors) {
+TEST_P(MujocoPlantImport, MassErrorsAgreeWithWithMassErrors) {
   MujocoPlantSettings settings;
   settings.plant.model_errors.mass_scale = 1.05;
   settings.plant.model_errors.payload_mass = 0.8;
-  settings.plant.model_errors.payload_frame = "lwr_flange";
+  settings.plant.model_errors.payload_frame = GetParam().end_effector_frame;
   settings.plant.model_errors.payload_center = Eigen::Vector3d(0.02, -0.01, 0.05);
   MujocoPlant plant(model_, kUrdf, Environment(), {}, settings);
   const Model truth = withMassErrors(model_, settings.plant.model_errors);
@@ -106,7 +110,7 @@ TEST_F(MujocoPlantImport, MassErrorsAgreeWithWithMassErrors) {
   EXPECT_GT(change, 1e-2);  // the errors are large enough to be seen
 }
 
-TEST_F(MujocoPlantImport, JointErrorsReachMujoco) {
+TEST_P(MujocoPlantImport, JointErrorsReachMujoco) {
   MujocoPlantSettings settings;
   settings.plant.model_errors.joint_damping = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7);
   settings.plant.model_errors.armature = Eigen::VectorXd::Constant(7, 0.05);
@@ -121,21 +125,26 @@ TEST_F(MujocoPlantImport, JointErrorsReachMujoco) {
   }
 }
 
-// Link 6's sphere (its only collision shape, centred on the link's origin) pressed onto a pad by
-// τ = g(q) + J₆ᵀ (0, 0, −F): at rest the floor pushes back with (0, 0, F) at the sphere's lowest
-// point, and the depth is F / k for the material's k.
-class MujocoPlantContact : public ::testing::TestWithParam<double> {};
+INSTANTIATE_TEST_SUITE_P(Arms, MujocoPlantImport, ::testing::ValuesIn(test::arms()), test::ArmName());
+
+// Link 6's sphere (its only collision shape on either arm, centred on the link's origin) pressed onto
+// a pad by τ = g(q) + J₆ᵀ (0, 0, −F): at rest the floor pushes back with (0, 0, F) at the sphere's
+// lowest point, and the depth is F / k for the material's k.
+class MujocoPlantContact : public ::testing::TestWithParam<std::tuple<Arm, double>> {};
 
 TEST_P(MujocoPlantContact, RestingSphereIsPushedUpWithTheMaterialsStiffness) {
-  const Model model = loadUrdf(kUrdf);
+  const Arm& arm = std::get<0>(GetParam());
+  const std::string kUrdf = arm.urdf;
+  const Model& model = *arm.model();
   Data data(model);
-  // At most 5 mm deep: deeper, link 5's rim (around the same centre) reaches the pad too.
-  const double stiffness = GetParam(), force = std::min(20.0, 5e-3 * stiffness);
+  // At most 5 mm deep: deeper, link 5's rim (around the same centre, on the LWR) reaches the pad too.
+  const double stiffness = std::get<1>(GetParam()), force = std::min(20.0, 5e-3 * stiffness);
   const int link = 6;
   ASSERT_EQ(model.link(link).collision_shapes.size(), 1u);
   const double radius = model.link(link).collision_shapes[0].radius;
   Eigen::VectorXd q(7);
   q << 0.0, 0.6, 0.0, -1.2, 0.0, -1.8, 0.0;  // the wrist lowest, the flange pointing up
+  q = arm.carried(q);
   forwardKinematics(model, data, q);
   const Eigen::Vector3d center = data.link_placement[link].translation;
 
@@ -179,14 +188,18 @@ TEST_P(MujocoPlantContact, RestingSphereIsPushedUpWithTheMaterialsStiffness) {
   EXPECT_NEAR(measured, stiffness, 0.01 * stiffness);
 }
 
-INSTANTIATE_TEST_SUITE_P(Stiffness, MujocoPlantContact, ::testing::Values(1e3, 1e4, 1e5),
-                         [](const ::testing::TestParamInfo<double>& p) {
-                           return "k" + std::to_string(static_cast<int>(std::lround(std::log10(p.param))));
+INSTANTIATE_TEST_SUITE_P(Stiffness, MujocoPlantContact,
+                         ::testing::Combine(::testing::ValuesIn(test::arms()), ::testing::Values(1e3, 1e4, 1e5)),
+                         [](const ::testing::TestParamInfo<std::tuple<Arm, double>>& p) {
+                           return std::get<0>(p.param).name + "_k" +
+                                  std::to_string(static_cast<int>(std::lround(std::log10(std::get<1>(p.param)))));
                          });
 
-TEST(MujocoPlant, InvalidCommandLeavesTheStateAlone) {
-  const Model model = loadUrdf(kUrdf);
-  MujocoPlant plant(model, kUrdf, Environment());
+class MujocoPlantOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(MujocoPlantOnEachArm, InvalidCommandLeavesTheStateAlone) {
+  const Model& model = *GetParam().model();
+  MujocoPlant plant(model, GetParam().urdf, Environment());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q(1) = 0.5;
   plant.reset(q, Eigen::VectorXd::Zero(7));
@@ -200,6 +213,10 @@ TEST(MujocoPlant, InvalidCommandLeavesTheStateAlone) {
   EXPECT_EQ(plant.step(Eigen::VectorXd::Zero(7)).status, PlantStatus::Ok);
   EXPECT_DOUBLE_EQ(plant.last().time, 1e-3);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, MujocoPlantOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
+
+const char* const kUrdf = CFMPC_MODEL_DIR "/lwr4plus.urdf";  // settings' errors name no arm: one suffices
 
 TEST(MujocoPlant, BadSettingsAndFilesThrowNamingTheValue) {
   const Model model = loadUrdf(kUrdf);

@@ -3,6 +3,7 @@
 // else does (tests/support/count_allocations). The steps go through contacts of every kind the
 // plant makes (box, sphere, plane, a hand on its mocap body), with friction, joint friction loss and
 // the estimator channel's noise.
+// LWR-only: the world (support/plant_allocation.hpp) is placed about the LWR's sagging arm and links.
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // PlantReport::base_wrench on the built-in plant against Orocos KDL, which nobody here wrote: KDL's
-// inverse dynamics of the LWR on a six-joint mount (tests/reference/kdl_chain.hpp, its convention
+// inverse dynamics of each arm (tests/support/arms.hpp) on a six-joint mount (tests/reference/kdl_chain.hpp, its convention
 // checked in closed form by KdlAdapter.MountedChainAtRestClosedForm) gives the wrench the mount
 // exerts on the robot, base link included, at the plant's own q, v and q̈ of a sub-step and under its
 // contact force; the sensor reads the opposite. One sub-step, then the mean over a period's ten, and
@@ -28,12 +28,14 @@
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/rigid_body_plant.hpp"
 #include "reference/kdl_chain.hpp"
+#include "support/arms.hpp"
 #include "support/finite_difference.hpp"
 #include "support/random_states.hpp"
 
 namespace cfmpc {
 namespace {
 
+using test::Arm;
 using test::relativeError;
 
 const std::string kLwr = CFMPC_MODEL_DIR "/lwr4plus.urdf";
@@ -44,10 +46,10 @@ constexpr unsigned kMount = 7;  // the mounted chain's six mount joints and the 
 // The mount's reaction from KDL, negated: what the sensor reads at (q, v, q̈) under `force` (if any).
 class KdlBaseSensor {
  public:
-  explicit KdlBaseSensor(const Model& model)
+  KdlBaseSensor(const Model& model, const Arm& arm)
       : model_(model),
-        chain_(reference::kdlMountedChainFromUrdfFile(kLwr, "world", "lwr_flange")),
-        arm_(reference::kdlChainFromUrdfFile(kLwr, "world", "lwr_flange")),
+        chain_(reference::kdlMountedChainFromUrdfFile(arm.urdf, "world", arm.end_effector_frame)),
+        arm_(reference::kdlChainFromUrdfFile(arm.urdf, "world", arm.end_effector_frame)),
         solver_(chain_, KDL::Vector(model.gravity().x(), model.gravity().y(), model.gravity().z())),
         fk_(arm_),
         q_(chain_.getNrOfJoints()), v_(chain_.getNrOfJoints()), a_(chain_.getNrOfJoints()), torque_(chain_.getNrOfJoints()) {}
@@ -128,14 +130,17 @@ Draw draw(const Model& model, test::RandomStates& random) {
   return d;
 }
 
-TEST(RigidBodyPlantBaseWrench, OneSubStepIsTheMountReactionOfKdl) {
-  const Model model = loadUrdf(kLwr);
-  ASSERT_EQ(model.link(0).inertia.mass, 1.210324544) << "the base link's URDF mass, in cfmpc's link 0";
+class RigidBodyPlantBaseWrenchOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(RigidBodyPlantBaseWrenchOnEachArm, OneSubStepIsTheMountReactionOfKdl) {
+  const Model& model = *GetParam().model();
+  ASSERT_EQ(model.link(0).inertia.mass, GetParam().name == "Lwr4Plus" ? 1.210324544 : 5.0)
+      << "the base link's URDF mass, in cfmpc's link 0";
   PlantSettings settings;
   settings.control_period = 1e-4;
   settings.sub_steps = 1;
   RigidBodyPlant plant(model, settings);
-  KdlBaseSensor kdl(model);
+  KdlBaseSensor kdl(model, GetParam());
   test::RandomStates random(model, 11);
   double worst = 0.0, worst_pushed = 0.0, largest_push = 0.0;
   for (int s = 0; s < kStates; ++s) {
@@ -164,11 +169,11 @@ TEST(RigidBodyPlantBaseWrench, OneSubStepIsTheMountReactionOfKdl) {
 
 // Ten sub-steps: the report is the mean of the sub-steps' readings, as joint_torque is, and not the
 // last sub-step's (the readings move by far more than the tolerance within a period).
-TEST(RigidBodyPlantBaseWrench, PeriodMeanOfTheSubStepsReadings) {
-  const Model model = loadUrdf(kLwr);
+TEST_P(RigidBodyPlantBaseWrenchOnEachArm, PeriodMeanOfTheSubStepsReadings) {
+  const Model& model = *GetParam().model();
   RigidBodyPlant plant(model);
   ASSERT_EQ(plant.settings().sub_steps, 10);
-  KdlBaseSensor kdl(model);
+  KdlBaseSensor kdl(model, GetParam());
   test::RandomStates random(model, 12);
   double worst = 0.0, least_spread = INFINITY;
   for (int s = 0; s < kStates; ++s) {
@@ -197,6 +202,7 @@ TEST(RigidBodyPlantBaseWrench, PeriodMeanOfTheSubStepsReadings) {
 
 // At rest under g(q) of the arm as integrated (here with a payload of 0.8 kg on the flange): the robot
 // presses on its mount with its whole weight, base link and payload included, at its centre of mass.
+// LWR-only: the masses summed are read off models/lwr4plus.urdf by hand, a check on the loader too.
 TEST(RigidBodyPlantBaseWrench, AtRestTheForceIsTheTotalWeight) {
   const Model nominal = loadUrdf(kLwr);
   PlantSettings settings;
@@ -228,6 +234,8 @@ TEST(RigidBodyPlantBaseWrench, AtRestTheForceIsTheTotalWeight) {
   std::printf("base wrench at rest: largest relative disagreement with (m g; (sum m c) x g) %.3g\n", worst);
   EXPECT_LE(worst, kTolerance);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, RigidBodyPlantBaseWrenchOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 }  // namespace
 }  // namespace cfmpc

@@ -3,6 +3,7 @@
 // closed loop the momentum observer and the contact particle filter, fed only by the (noisy) joint
 // sensors, stay silent without contact and find a steady push on link 7 with its force; with the
 // same seed the whole loop repeats itself bit for bit.
+// LWR-only: the push's tolerances are measured on the LWR (seeds 1–9) and sized from its wrist's lever.
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,15 @@
 // The rigid-body plant: energy conservation without damping, dissipation with contact damping, the
-// stability bound of its step (a 1-DOF lever where the bound is known in closed form, and the LWR),
+// stability bound of its step (a 1-DOF lever where the bound is known in closed form, and each arm),
 // the static equilibrium of a stiff contact against the analytic solution τ = g(q) − Jᵀλ, torque
-// clamping, the joint stops and configuration errors.
+// clamping, the joint stops and configuration errors. The arms' checks run on each arm
+// (tests/support/arms.hpp).
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -18,11 +20,12 @@
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/simulator.hpp"
 #include "cfmpc/sim/step_stability.hpp"
+#include "support/arms.hpp"
 
 namespace cfmpc {
 namespace {
 
-const std::string kLwr = CFMPC_MODEL_DIR "/lwr4plus.urdf";
+using test::Arm;
 
 Eigen::Matrix3d rotationAboutY(double angle) { return Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
 
@@ -49,10 +52,24 @@ double contactEnergy(const Model& model, const Data& kinematics, const Environme
   return e;
 }
 
-TEST(SimPlantEnergy, ConservedWithoutGravityDampingOrContact) {
+class SimPlantOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+// The table's rows name their own models: link names, the flange as the tip frame, a posture inside
+// the limits.
+TEST_P(SimPlantOnEachArm, ArmTableMatchesItsModel) {
+  const Arm& arm = GetParam();
+  const Model& model = *arm.model();
+  ASSERT_EQ(model.nq(), 7);
+  for (int k = 1; k <= 7; ++k) EXPECT_EQ(model.link(k).name, arm.links[static_cast<size_t>(k - 1)]);
+  EXPECT_EQ(model.frame(model.tipFrameIndex()).name, arm.end_effector_frame);
+  EXPECT_TRUE((arm.posture.array() > model.positionLower().array() + 0.1).all());
+  EXPECT_TRUE((arm.posture.array() < model.positionUpper().array() - 0.1).all());
+}
+
+TEST_P(SimPlantOnEachArm, EnergyConservedWithoutGravityDampingOrContact) {
   // Zero gravity, every joint moving at 0.5 rad/s: 1 s of tumbling through the Coriolis coupling.
   // Semi-implicit Euler errs by O(h) in energy: 5e-5 of it at h = 0.1 ms (5e-4 at 1 ms).
-  const Model model = loadUrdf(kLwr).withGravity(Eigen::Vector3d::Zero());
+  const Model model = GetParam().model()->withGravity(Eigen::Vector3d::Zero());
   RigidBodyPlant plant(model, PlantSettings{}, undamped());
   Eigen::VectorXd v(7);
   v << 0.5, -0.5, 0.5, -0.5, 0.5, -0.5, 0.5;
@@ -68,16 +85,18 @@ TEST(SimPlantEnergy, ConservedWithoutGravityDampingOrContact) {
   EXPECT_GT((plant.q() - 0.1 * Eigen::VectorXd::Ones(7)).norm(), 0.5);  // it did move
 }
 
-TEST(SimPlantEnergy, ConservedFallingOntoTheJointStops) {
-  // With gravity and no command, the arm falls from nearly upright onto its stops (undamped springs
-  // here) and the wrist whips at up to ~100 rad/s: still within 0.5 J of its 100 J.
-  const Model model = loadUrdf(kLwr);
-  RigidBodyPlant plant(model, PlantSettings{}, undamped());
+// With gravity and no command, the arm falls from nearly upright onto its stops (undamped springs
+// here) and the wrist whips at tens of rad/s. Returns the largest energy error over 1 s at
+// `sub_steps` per period, and the energy.
+double energyErrorFallingOntoTheStops(const Arm& arm, int sub_steps, double& initial) {
+  PlantSettings settings;
+  settings.sub_steps = sub_steps;
+  RigidBodyPlant plant(*arm.model(), settings, undamped());
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q(1) = 0.05;
   q(3) = -0.05;
-  plant.reset(q, Eigen::VectorXd::Zero(7));
-  const double initial = plant.energy();
+  plant.reset(arm.carried(q), Eigen::VectorXd::Zero(7));
+  initial = plant.energy();
   double worst = 0.0;
   bool stopped = false;
   for (int i = 0; i < 1000; ++i) {
@@ -86,7 +105,21 @@ TEST(SimPlantEnergy, ConservedFallingOntoTheJointStops) {
     worst = std::max(worst, std::abs(plant.energy() - initial));
   }
   EXPECT_TRUE(stopped);
-  EXPECT_LT(worst, 0.5) << "of " << initial << " J";
+  return worst;
+}
+
+// The error is semi-implicit Euler's, first order in h: halving the step halves it (conserved in the
+// limit; measured ratio 0.50 on both arms). At the default step the LWR stays within 0.5 J of its
+// 100 J (measured 0.18 J); the iiwa, heavier, with stiffer stops (τ_max / 0.02 rad) and a faster
+// whip, errs by 0.61 J of its 166 J, first order as well, and takes no bound of its own here.
+TEST_P(SimPlantOnEachArm, EnergyConservedFallingOntoTheJointStops) {
+  const int sub_steps = PlantSettings{}.sub_steps;
+  double initial = 0.0;
+  const double coarse = energyErrorFallingOntoTheStops(GetParam(), sub_steps, initial);
+  const double fine = energyErrorFallingOntoTheStops(GetParam(), 2 * sub_steps, initial);
+  std::printf("falling onto the stops: %.4f J of %.4f J at h, %.4f J at h/2\n", coarse, initial, fine);
+  EXPECT_LT(fine, 0.55 * coarse) << "not first order in h";
+  if (GetParam().name == "Lwr4Plus") EXPECT_LT(coarse, 0.5) << "of " << initial << " J";
 }
 
 // A double pendulum (two 0.4 m links about y, hung from 1 m, no joint limits, so no stops to
@@ -227,12 +260,12 @@ TEST(SimStepStability, BoundSeparatesBoundedFromGrowingOnALever) {
   }
 }
 
-TEST(SimStepStability, DefaultStepIsInsideTheBoundForTheLwrsSmallestEffectiveMass) {
-  // The figure rigid_body_plant.hpp's choice of sub-step rests on: the smallest effective mass any contact on the LWR
+TEST_P(SimPlantOnEachArm, DefaultStepIsInsideTheBoundForTheSmallestEffectiveMass) {
+  // The figure rigid_body_plant.hpp's choice of sub-step rests on: the smallest effective mass any contact on the arm
   // sees, sampled over random configurations and points of every shape, is above the 0.05 kg the
   // simulator checks against; and the stiffest intended contact, k = 1e5 N/m with d = 100 N s/m,
   // is then stable with a margin of 5 at the default 0.1 ms.
-  const Model model = loadUrdf(kLwr);
+  const Model& model = *GetParam().model();
   Data data(model);
   std::mt19937 rng(5);
   double smallest = std::numeric_limits<double>::infinity();
@@ -255,7 +288,8 @@ TEST(SimStepStability, DefaultStepIsInsideTheBoundForTheLwrsSmallestEffectiveMas
       }
   }
   EXPECT_GT(smallest, SimulatorSettings{}.smallest_effective_mass);
-  EXPECT_LT(smallest, 0.1);  // and the check is not slack by much: link 7's flange, ~0.076 kg
+  // On the LWR the check is not slack by much: link 7's flange, ~0.076 kg (the LWR's figure).
+  if (GetParam().name == "Lwr4Plus") EXPECT_LT(smallest, 0.1);
   const double h = PlantSettings{}.subStep();
   EXPECT_GT(semiImplicitEulerStepBound(1e5, 100.0, SimulatorSettings{}.smallest_effective_mass), 5.0 * h);
   RecordProperty("smallest_effective_mass_kg", std::to_string(smallest));
@@ -266,8 +300,10 @@ TEST(SimStepStability, DefaultStepIsInsideTheBoundForTheLwrsSmallestEffectiveMas
 // τ = g(q0) − J(q0)ᵀ λ* + K (q0 − q) − D q̇. With the wall placed so that the flange's deepest
 // point is f*/k into it at q0, the arm must settle at q0 with exactly λ*.
 struct WallPress {
-  Model model = loadUrdf(kLwr);
-  Eigen::VectorXd q0 = (Eigen::VectorXd(7) << 0.0, 1.0, 0.0, -1.2, 0.0, -0.2, 0.0).finished();
+  explicit WallPress(const Arm& arm)
+      : model(*arm.model()), q0(arm.carried((Eigen::VectorXd(7) << 0.0, 1.0, 0.0, -1.2, 0.0, -0.2, 0.0).finished())) {}
+  const Model& model;
+  Eigen::VectorXd q0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
   double target_force = 20.0;  // f* [N]
 
@@ -316,8 +352,8 @@ struct WallPress {
   }
 };
 
-TEST(SimStiffContact, SettlesToTheAnalyticStaticForce) {
-  WallPress press;
+TEST_P(SimPlantOnEachArm, StiffContactSettlesToTheAnalyticStaticForce) {
+  WallPress press(GetParam());
   ContactMaterial wall;
   wall.stiffness = 1e5;  // the stiffest contact the default step is designed for
   wall.damping = 100.0;
@@ -334,11 +370,11 @@ TEST(SimStiffContact, SettlesToTheAnalyticStaticForce) {
   EXPECT_LT(residual.norm(), 1e-6) << residual.transpose();
 }
 
-TEST(SimStiffContact, LwrBlowsUpAtTwiceTheBound) {
+TEST_P(SimPlantOnEachArm, StiffContactBlowsUpAtTwiceTheBound) {
   // The same press with an undamped wall so stiff that its bound, for the effective mass this
   // contact sees at q0 (m = 1/(nᵀ J M⁻¹ Jᵀ n)), is 0.5 ms. Started at the static solution with a
   // small velocity (it stays on the wall), it holds at the default 0.1 ms and blows up at 1 ms.
-  WallPress press;
+  WallPress press(GetParam());
   Data data(press.model);
   forwardKinematics(press.model, data, press.q0);
   const CollisionShape& flange = press.model.link(7).collision_shapes.front();
@@ -361,27 +397,28 @@ TEST(SimStiffContact, LwrBlowsUpAtTwiceTheBound) {
 
 // ---- command, limits, configuration ----
 
-TEST(SimPlant, ClampsTheCommandToTheEffortLimitsAndSaysWhich) {
-  const Model model = loadUrdf(kLwr);
+TEST_P(SimPlantOnEachArm, ClampsTheCommandToTheEffortLimitsAndSaysWhich) {
+  const Model& model = *GetParam().model();
+  const Eigen::VectorXd& limit = model.effortLimit();  // the LWR's 176, …, 38; the iiwa's 320, …, 40 N m
   RigidBodyPlant plant(model);
   Eigen::VectorXd command = Eigen::VectorXd::Zero(7);
-  command(0) = 200.0;   // limit 176
-  command(5) = -50.0;   // limit 38
-  command(6) = 30.0;    // within 38
+  command(0) = limit(0) + 24.0;
+  command(5) = -limit(5) - 12.0;
+  command(6) = limit(6) - 8.0;  // within
   const PlantReport& report = plant.step(command);
   EXPECT_TRUE(report.any_torque_clamped);
-  EXPECT_DOUBLE_EQ(report.applied_torque(0), 176.0);
-  EXPECT_DOUBLE_EQ(report.applied_torque(5), -38.0);
-  EXPECT_DOUBLE_EQ(report.applied_torque(6), 30.0);
+  EXPECT_DOUBLE_EQ(report.applied_torque(0), limit(0));
+  EXPECT_DOUBLE_EQ(report.applied_torque(5), -limit(5));
+  EXPECT_DOUBLE_EQ(report.applied_torque(6), limit(6) - 8.0);
   EXPECT_TRUE(report.torque_clamped(0) && report.torque_clamped(5));
   EXPECT_FALSE(report.torque_clamped(6) || report.torque_clamped(1));
   EXPECT_FALSE(plant.step(Eigen::VectorXd::Zero(7)).any_torque_clamped);
 }
 
-TEST(SimPlant, JointStopHoldsAPushAndReportsIt) {
+TEST_P(SimPlantOnEachArm, JointStopHoldsAPushAndReportsIt) {
   // The arm upright, held by gravity compensation and a PD; joint 7 pushed with 10 N m past its
-  // upper limit: it rests τ / k_l beyond it (k_l = 38 N m / 0.02 rad), reported as beyond its limit.
-  const Model model = loadUrdf(kLwr);
+  // upper limit: it rests τ / k_l beyond it (k_l = τ_max / 0.02 rad), reported as beyond its limit.
+  const Model& model = *GetParam().model();
   RigidBodyPlant plant(model);
   Data data(model);
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(7);
@@ -394,14 +431,14 @@ TEST(SimPlant, JointStopHoldsAPushAndReportsIt) {
     plant.step(command);
   }
   const double k = plant.jointStops().stiffness(6);
-  EXPECT_DOUBLE_EQ(k, 38.0 / 0.02);
+  EXPECT_DOUBLE_EQ(k, model.effortLimit()(6) / 0.02);
   EXPECT_NEAR(plant.q()(6), model.positionUpper()(6) + 10.0 / k, 1e-6);
   EXPECT_TRUE(plant.report().beyond_limit(6));
   EXPECT_FALSE(plant.report().beyond_limit(5));
 }
 
-TEST(SimPlant, BadCommandIsReportedAndDoesNotAdvance) {
-  const Model model = loadUrdf(kLwr);
+TEST_P(SimPlantOnEachArm, BadCommandIsReportedAndDoesNotAdvance) {
+  const Model& model = *GetParam().model();
   RigidBodyPlant plant(model);
   Eigen::VectorXd command = Eigen::VectorXd::Zero(7);
   command(2) = std::nan("");
@@ -425,8 +462,8 @@ TEST(SimPlant, ViscousJointDampingSlowsAFreeJoint) {
   EXPECT_NEAR(plant.v()(0), std::exp(-0.5 * 0.5 / inertia), 1e-4);
 }
 
-TEST(SimPlant, ConfigurationErrorsNameTheBadValue) {
-  const Model model = loadUrdf(kLwr);
+TEST_P(SimPlantOnEachArm, ConfigurationErrorsNameTheBadValue) {
+  const Model& model = *GetParam().model();
   const auto message = [&](const PlantSettings& s, const JointStops& stops = {}) {
     try {
       RigidBodyPlant plant(model, s, stops);
@@ -450,8 +487,10 @@ TEST(SimPlant, ConfigurationErrorsNameTheBadValue) {
   JointStops stops;
   stops.stiffness = Eigen::VectorXd::Constant(7, 100.0);
   stops.stiffness(4) = -1.0;
-  EXPECT_NE(message(PlantSettings{}, stops).find("lwr_joint_5"), std::string::npos) << message(PlantSettings{}, stops);
+  EXPECT_NE(message(PlantSettings{}, stops).find(model.joint(5).name), std::string::npos) << message(PlantSettings{}, stops);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, SimPlantOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 }  // namespace
 }  // namespace cfmpc

@@ -2,6 +2,7 @@
 // on one link combine as documented, friction sticks and slides by its law, the feedback it
 // emits passes the controller's own plausibility check, a contact too stiff for the sub-step is
 // refused, and it repeats itself for a seed. Also the hand's scripted path on its own.
+// LWR-only: the expected depths, forces and points are worked out by hand from the LWR's shapes.
 
 #include <gtest/gtest.h>
 

@@ -2,6 +2,7 @@
 // the simulator steps through contacts of every kind (GJK/EPA, closed forms, friction, the hand)
 // with the estimator channel's noise, and again with the proprioceptive channel (its momentum
 // observer every period, its contact particle filter at its rate) while the hand presses the arm.
+// LWR-only: the world (support/plant_allocation.hpp) is placed about the LWR's sagging arm and links.
 
 #include <gtest/gtest.h>
 

@@ -5,10 +5,10 @@
 //
 // The sub-step. Default h = 0.1 ms (10 sub-steps per period), from the stability bound of
 // step_stability.hpp, ωh < 2(√(1+ζ²) − ζ), ω = √(k/m), taken for
-//  - the smallest effective mass a contact on the LWR sees, m = 1/λ_max(J M⁻¹ Jᵀ) over the points of
-//    every collision shape (link 7's flange, which turns about joint 7, M's smallest eigenvalue):
-//    the simulator checks every contact against a mass below it (SimulatorSettings), and
-//    SimStepStability.DefaultStepIsInsideTheBoundForTheLwrsSmallestEffectiveMass samples it;
+//  - the smallest effective mass a contact on the arm sees, m = 1/λ_max(J M⁻¹ Jᵀ) over the points of
+//    every collision shape (on the LWR link 7's flange, which turns about joint 7, M's smallest
+//    eigenvalue): the simulator checks every contact against a mass below it (SimulatorSettings), and
+//    SimPlantOnEachArm.DefaultStepIsInsideTheBoundForTheSmallestEffectiveMass samples it on each arm;
 //  - the stiffest contact we intend, a rigid table or wall at k = 1e5 N/m with d = 100 N s/m (the
 //    scenario obstacles and the hand are far softer);
 //  - the joint-limit springs below, λ_max(M⁻¹K) over q, with their damping.

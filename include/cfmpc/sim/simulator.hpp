@@ -32,7 +32,7 @@ struct SimulatorSettings {
   JointStops joint_stops;  // the arm integrator's hard stops (rigid_body_plant.hpp)
   // Every contact material must be stable at the plant's sub-step with this margin, on this mass:
   // h ≤ bound(k, d, m) / margin (step_stability.hpp). The default is below the smallest effective
-  // mass of any contact on the LWR (rigid_body_plant.hpp); set it for another robot.
+  // mass of any contact on either arm in models/ (rigid_body_plant.hpp); set it for another robot.
   double smallest_effective_mass = 0.05;  // [kg]
   double stability_margin = 2.0;          // [-], ≥ 1
 };
