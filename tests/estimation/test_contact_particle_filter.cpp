@@ -1,4 +1,5 @@
-// ContactParticleFilter (estimation/contact_particle_filter.hpp) on the KUKA LWR IV+: where it
+// ContactParticleFilter (estimation/contact_particle_filter.hpp) on the KUKA LWR IV+, and where it
+// finds a contact inside the friction cone on the KUKA LBR iiwa 14 as well: where it
 // finds a contact from exact and noisy external torques, what it can and cannot tell (among it the
 // obstacle scenario's push, and a push at the tool's rim), two contacts, no contact, bad settings
 // and non-finite input.
@@ -31,6 +32,7 @@
 
 #include "cfmpc/dynamics/kinematics.hpp"
 #include "cfmpc/model/urdf.hpp"
+#include "support/arms.hpp"
 
 namespace cfmpc {
 namespace {
@@ -165,11 +167,20 @@ ContactParticleFilterSettings exactSettings(double mu) {
   return s;
 }
 
-// (a) Exact τ_ext, each link of the LWR, 300 runs of a fresh filter per contact.
-void exactContactsOnEveryLink(double mu, double tangential) {
-  const Model& model = lwr();
+// The radius of the model's thinnest cylinder or sphere on links 1..n (the LWR's: link 7's 4 cm).
+double thinnestRadius(const Model& model) {
+  double r = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= model.nq(); ++k)
+    for (const CollisionShape& shape : model.link(k).collision_shapes)
+      if (shape.radius > 0.0) r = std::min(r, shape.radius);
+  return r;
+}
+
+// (a) Exact τ_ext, each link of an arm at q, 300 runs of a fresh filter per contact. With mu = 0 the
+// analysis is the LWR's (the header's: link 1's normals through joint 1's axis, the wrist's
+// concentric spheres).
+void exactContactsOnEveryLink(const Model& model, const Eigen::VectorXd& q, double mu, double tangential) {
   Data data(model);
-  const Eigen::VectorXd q = genericQ();
   forwardKinematics(model, data, q);
   std::printf("mu = %.1f, force tilt %.2f: link sample | contacts, found link, point error [mm], force error [N], "
               "unexplained [N m], residual chi2\n", mu, tangential);
@@ -200,12 +211,12 @@ void exactContactsOnEveryLink(double mu, double tangential) {
       // The reported point is on the reported link's surface (the particles live there); 1e-9 m is
       // rounding through the link placement. Inside a cone it is the best particle moved within
       // the surface's tangent plane and averaged over time (refinePoints): off the surface by the
-      // plane's sag, which a move of one prior width (point_refinement) makes on the LWR's thinnest
-      // shape (r = 4 cm) σ_r²/2r = 5 mm. Measured ≤ 0.33 mm where the point is determined (links 6
+      // plane's sag, which a move of one prior width (point_refinement) makes on the arm's thinnest
+      // shape (the LWR's r = 4 cm) σ_r²/2r = 5 mm. Measured ≤ 0.33 mm where the point is determined (links 6
       // and 7), ≤ 1.4 mm where the torques leave it free (link 4's push named on link 5's sphere;
       // GCC and Clang builds differ there).
       const double sigma_r = ContactParticleFilterSettings{}.point_refinement;
-      EXPECT_LT(o.off_surface, mu == 0.0 ? 1e-9 : sigma_r * sigma_r / (2.0 * 0.04)) << where;
+      EXPECT_LT(o.off_surface, mu == 0.0 ? 1e-9 : sigma_r * sigma_r / (2.0 * thinnestRadius(model))) << where;
       // It explains τ_ext: ‖Σ Jᵀf̂ − τ‖ ≤ 0.01 N m, 10 σ of the filter's residual_noise (1e-3);
       // measured ≤ 3.1e-3 N m (link 5 in the cone, 5 equations for 5 unknowns), see the printout.
       EXPECT_LT(o.unexplained, 1e-2) << where;
@@ -229,9 +240,17 @@ void exactContactsOnEveryLink(double mu, double tangential) {
   EXPECT_GE(tested, mu == 0.0 ? 18 : 21);
 }
 
-TEST(ContactParticleFilter, ExactNormalForceOnEveryLink) { exactContactsOnEveryLink(0.0, 0.0); }
+// LWR-only: which links a normal force leaves undetermined is the LWR's shapes' (the header's analysis).
+TEST(ContactParticleFilter, ExactNormalForceOnEveryLink) { exactContactsOnEveryLink(lwr(), genericQ(), 0.0, 0.0); }
 
-TEST(ContactParticleFilter, ExactForceInsideTheConeOnEveryLink) { exactContactsOnEveryLink(0.3, 0.15); }
+// Inside the cone the counting argument holds on any 7-DOF arm: links 6 and 7 are determined.
+class ContactParticleFilterOnEachArm : public ::testing::TestWithParam<test::Arm> {};
+
+TEST_P(ContactParticleFilterOnEachArm, ExactForceInsideTheConeOnEveryLink) {
+  exactContactsOnEveryLink(*GetParam().model(), GetParam().carried(genericQ()), 0.3, 0.15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Arms, ContactParticleFilterOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 // The linearised least-squares spread of one sample's estimate: parameters θ = (s1, s2, f_n), the
 // point moved by s along two tangents and projected back on the link's surface, the force f_n

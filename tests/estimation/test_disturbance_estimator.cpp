@@ -16,6 +16,7 @@
 #include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/model_errors.hpp"
+#include "support/arms.hpp"
 #include "support/random_states.hpp"
 
 namespace cfmpc {
@@ -35,31 +36,41 @@ DisturbanceEstimatorSettings settings() {
   return s;
 }
 
-// `seconds` of readings at rest at kPose with the link-side torque `tau`, and `feedback`.
-void hold(DisturbanceEstimator& e, double& t, double seconds, const Eigen::VectorXd& tau,
-          const std::vector<ContactFeedback>& feedback = {}) {
+// `seconds` of readings at rest at q with the link-side torque `tau`, and `feedback`.
+void holdAt(DisturbanceEstimator& e, const Eigen::VectorXd& q, double& t, double seconds, const Eigen::VectorXd& tau,
+            const std::vector<ContactFeedback>& feedback = {}) {
   const Eigen::VectorXd v = Eigen::VectorXd::Zero(7);
   for (long k = 0, ticks = std::lround(seconds / kPeriod); k < ticks; ++k) {
     t += kPeriod;
-    e.update(t, kPose, v, tau, feedback);
+    e.update(t, q, v, tau, feedback);
   }
 }
+
+void hold(DisturbanceEstimator& e, double& t, double seconds, const Eigen::VectorXd& tau,
+          const std::vector<ContactFeedback>& feedback = {}) {
+  holdAt(e, kPose, t, seconds, tau, feedback);
+}
+
+// The two closed forms below on each arm (tests/support/arms.hpp), kPose carried over to it.
+class DisturbanceEstimatorOnEachArm : public ::testing::TestWithParam<test::Arm> {};
 
 // A constant torque c the model misses (the joints' sensors read g(q) − c at rest): the remainder
 // learns r = c, handed on after the tare as d̂ → c with the time constants τ_d and τ_o, to 1e-6 N m
 // after 20 of them (e^-20 of 3 N m).
-TEST(DisturbanceEstimator, LearnsAKnownConstantTorque) {
+TEST_P(DisturbanceEstimatorOnEachArm, LearnsAKnownConstantTorque) {
+  const Model& model = *GetParam().model();
+  const Eigen::VectorXd q = GetParam().carried(kPose);
   DisturbanceEstimatorSettings s = settings();
   s.remainder_time_constant = 0.5;
-  DisturbanceEstimator e(lwr(), s);
-  Data data(lwr());
+  DisturbanceEstimator e(model, s);
+  Data data(model);
   const Eigen::VectorXd c = (Eigen::VectorXd(7) << 0.5, -2.0, 1.0, 3.0, -0.4, 0.2, 0.1).finished();
-  const Eigen::VectorXd tau = gravityTorque(lwr(), data, kPose) - c;
+  const Eigen::VectorXd tau = gravityTorque(model, data, q) - c;
   double t = 0.0;
-  e.reset(kPose, Eigen::VectorXd::Zero(7), t);
-  hold(e, t, 0.5, tau);
+  e.reset(q, Eigen::VectorXd::Zero(7), t);
+  holdAt(e, q, t, 0.5, tau);
   EXPECT_EQ(e.disturbance(), Eigen::VectorXd::Zero(7));  // nothing before the tare ends (1 s)
-  hold(e, t, 9.5, tau);
+  holdAt(e, q, t, 9.5, tau);
   EXPECT_LT((e.disturbance() - c).cwiseAbs().maxCoeff(), 1e-6) << e.disturbance().transpose();
   EXPECT_TRUE(e.learning());
   EXPECT_EQ(e.payload().mass, 0.0);  // no gravity links
@@ -70,23 +81,25 @@ TEST(DisturbanceEstimator, LearnsAKnownConstantTorque) {
 // holds nothing of it. One pose loads the center only where gravity's lever acts: the torque the
 // payload makes there is what is identified (its center in full needs poses that turn it, as in
 // test_estimation_gravity_parameter_estimator).
-TEST(DisturbanceEstimator, HandsAPayloadOnAsAPointMass) {
+TEST_P(DisturbanceEstimatorOnEachArm, HandsAPayloadOnAsAPointMass) {
+  const Model& model = *GetParam().model();
+  const Eigen::VectorXd q = GetParam().carried(kPose);
   DisturbanceEstimatorSettings s = settings();
   s.gravity.links = {7};
   s.gravity.payload_link = 7;
-  DisturbanceEstimator e(lwr(), s);
+  DisturbanceEstimator e(model, s);
   ModelErrors errors;
   errors.payload_mass = 1.0;
   errors.payload_center = Eigen::Vector3d(0.0, 0.0, 0.05);
-  errors.payload_frame = "lwr_flange";
-  const Model truth = withMassErrors(lwr(), errors);
+  errors.payload_frame = GetParam().end_effector_frame;
+  const Model truth = withMassErrors(model, errors);
   Data data(truth);
-  const Eigen::VectorXd tau = gravityTorque(truth, data, kPose);
+  const Eigen::VectorXd tau = gravityTorque(truth, data, q);
   double t = 0.0;
-  e.reset(kPose, Eigen::VectorXd::Zero(7), t);
-  hold(e, t, 3.0, tau);
+  e.reset(q, Eigen::VectorXd::Zero(7), t);
+  holdAt(e, q, t, 3.0, tau);
   int link = 0;
-  const Inertia truth_payload = errors.payload(lwr(), link);
+  const Inertia truth_payload = errors.payload(model, link);
   EXPECT_EQ(e.payload().link, 7);
   EXPECT_NEAR(e.payload().mass, 1.0, 0.05);
   std::printf("one pose: mass %.4f kg, center (%.4f, %.4f, %.4f) m, truth (%.4f, %.4f, %.4f) m\n", e.payload().mass,
@@ -94,11 +107,13 @@ TEST(DisturbanceEstimator, HandsAPayloadOnAsAPointMass) {
               truth_payload.com.y(), truth_payload.com.z());
   EXPECT_LT(e.disturbance().cwiseAbs().maxCoeff(), 1e-12);
   // The weight it explains is the sensed one at this pose, to the prior's pull.
-  Data nominal(lwr());
-  const Eigen::VectorXd error = tau - gravityTorque(lwr(), nominal, kPose);
+  Data nominal(model);
+  const Eigen::VectorXd error = tau - gravityTorque(model, nominal, q);
   GravityParameterEstimator gravity = *e.gravity();  // a copy: its prediction uses its own scratch
-  EXPECT_LT((gravity.gravityError(kPose) - error).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT((gravity.gravityError(q) - error).cwiseAbs().maxCoeff(), 1e-3);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, DisturbanceEstimatorOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 // A contact after the tare: its torque arrives in the residual within the observer's 10 ms. Unannounced
 // it is a jump, and nothing is learned for contact_hold; announced by feedback that explains it

@@ -1,5 +1,6 @@
 // The gravity-parameter identification (estimation/gravity_parameter_estimator.hpp): a payload of
-// known mass and center on the LWR's flange, from the gravity error at static poses. On exact data
+// known mass and center on the LWR's flange (and the iiwa's: tests/support/arms.hpp), from the
+// gravity error at static poses. On exact data
 // the estimate is the truth to 1e-9 (the prior, at σ = 1e-6 N m of noise, moves it by ~1e-14); on
 // noisy data its error has the covariance the estimator reports (the normalised errors of 200 draws
 // have a variance within the χ² bounds of that many draws); the online memory follows a payload
@@ -20,6 +21,7 @@
 #include "cfmpc/estimation/gravity_parameter_estimator.hpp"
 #include "cfmpc/model/urdf.hpp"
 #include "cfmpc/sim/model_errors.hpp"
+#include "support/arms.hpp"
 #include "support/random_states.hpp"
 
 namespace cfmpc {
@@ -30,30 +32,34 @@ const Model& lwr() {
   return model;
 }
 
-ModelErrors payloadOf(double mass, const Eigen::Vector3d& center_in_flange) {
+ModelErrors payloadOf(double mass, const Eigen::Vector3d& center_in_flange, const std::string& flange = "lwr_flange") {
   ModelErrors e;
   e.payload_mass = mass;
   e.payload_center = center_in_flange;
-  e.payload_frame = "lwr_flange";
+  e.payload_frame = flange;
   return e;
 }
 
 // g_true(q) − g(q) at `poses` random configurations, plus white noise of σ `noise` on every joint.
-std::vector<GravitySample> samples(const Model& truth, int poses, double noise, unsigned seed) {
-  test::RandomStates random(lwr(), seed);
+std::vector<GravitySample> samples(const Model& nominal, const Model& truth, int poses, double noise, unsigned seed) {
+  test::RandomStates random(nominal, seed);
   std::mt19937 rng(seed + 1);
   std::normal_distribution<double> normal(0.0, noise);
-  Data data(lwr()), true_data(truth);
+  Data data(nominal), true_data(truth);
   std::vector<GravitySample> out;
   for (int i = 0; i < poses; ++i) {
     GravitySample s;
     s.q = random.configuration();
-    s.gravity_error = gravityTorque(truth, true_data, s.q) - gravityTorque(lwr(), data, s.q);
+    s.gravity_error = gravityTorque(truth, true_data, s.q) - gravityTorque(nominal, data, s.q);
     if (noise > 0.0)
       for (Eigen::Index j = 0; j < s.gravity_error.size(); ++j) s.gravity_error(j) += normal(rng);
     out.push_back(s);
   }
   return out;
+}
+
+std::vector<GravitySample> samples(const Model& truth, int poses, double noise, unsigned seed) {
+  return samples(lwr(), truth, poses, noise, seed);
 }
 
 GravityParameterSettings payloadSettings(double noise) {
@@ -64,13 +70,18 @@ GravityParameterSettings payloadSettings(double noise) {
   return s;
 }
 
-TEST(GravityParameterEstimator, IdentifiesAPayloadExactlyFromStaticPoses) {
+// On each arm: the identification is exact on any arm whose poses excite the payload.
+class GravityParameterEstimatorOnEachArm : public ::testing::TestWithParam<test::Arm> {};
+
+TEST_P(GravityParameterEstimatorOnEachArm, IdentifiesAPayloadExactlyFromStaticPoses) {
+  const Model& model = *GetParam().model();
   const Eigen::Vector3d center(0.03, -0.06, 0.07);
-  const ModelErrors errors = payloadOf(1.7, center);
-  const Model truth = withMassErrors(lwr(), errors);
-  const GravityParameterEstimator estimate = identifyGravityParameters(lwr(), payloadSettings(1e-6), samples(truth, 8, 0.0, 3));
+  const ModelErrors errors = payloadOf(1.7, center, GetParam().end_effector_frame);
+  const Model truth = withMassErrors(model, errors);
+  const GravityParameterEstimator estimate =
+      identifyGravityParameters(model, payloadSettings(1e-6), samples(model, truth, 8, 0.0, 3));
   int link = 0;
-  const Inertia payload = errors.payload(lwr(), link);
+  const Inertia payload = errors.payload(model, link);
   const PayloadEstimate p = estimate.payload(0);
   EXPECT_EQ(p.link, 7);
   EXPECT_EQ(link, 7);
@@ -81,14 +92,15 @@ TEST(GravityParameterEstimator, IdentifiesAPayloadExactlyFromStaticPoses) {
 
 // Every link's mass off by up to ±10 % besides the payload: identified over every link, the estimate
 // predicts the gravity error at configurations it never saw (what the controller needs), exactly.
-TEST(GravityParameterEstimator, PredictsTheGravityErrorOfEveryLinkAtNewConfigurations) {
-  ModelErrors errors = payloadOf(0.8, Eigen::Vector3d(-0.02, 0.05, 0.04));
+TEST_P(GravityParameterEstimatorOnEachArm, PredictsTheGravityErrorOfEveryLinkAtNewConfigurations) {
+  const Model& model = *GetParam().model();
+  ModelErrors errors = payloadOf(0.8, Eigen::Vector3d(-0.02, 0.05, 0.04), GetParam().end_effector_frame);
   errors.link_mass_scale = (Eigen::VectorXd(7) << 1.08, 0.93, 1.1, 0.91, 1.05, 0.96, 1.02).finished();
-  const Model truth = withMassErrors(lwr(), errors);
+  const Model truth = withMassErrors(model, errors);
   GravityParameterSettings settings = payloadSettings(1e-6);
   settings.links = {1, 2, 3, 4, 5, 6, 7};
-  GravityParameterEstimator estimate = identifyGravityParameters(lwr(), settings, samples(truth, 40, 0.0, 5));
-  for (const GravitySample& s : samples(truth, 20, 0.0, 99)) {
+  GravityParameterEstimator estimate = identifyGravityParameters(model, settings, samples(model, truth, 40, 0.0, 5));
+  for (const GravitySample& s : samples(model, truth, 20, 0.0, 99)) {
     const Eigen::VectorXd predicted = estimate.gravityError(s.q);
     EXPECT_LT((predicted - s.gravity_error).cwiseAbs().maxCoeff(), 1e-7) << s.q.transpose();
   }
@@ -228,6 +240,8 @@ TEST(GravityParameterEstimator, RefusesNonFiniteSamplesAndBadSettings) {
   EXPECT_THROW(identifyGravityParameters(lwr(), payloadSettings(0.1), {GravitySample{q, Eigen::VectorXd::Zero(3)}}),
                std::invalid_argument);
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, GravityParameterEstimatorOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 }  // namespace
 }  // namespace cfmpc

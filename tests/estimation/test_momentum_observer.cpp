@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -19,6 +21,7 @@
 #include "cfmpc/dynamics/rnea.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/model/urdf.hpp"
+#include "support/arms.hpp"
 
 namespace cfmpc {
 namespace {
@@ -37,9 +40,9 @@ Eigen::VectorXd coriolisTransposeTimesVelocity(const Model& model, Data& data, c
 // momentum balance p_k − p_{k−1} = ∫ (τ + τ_ext + β) over one period; RK4 violates it by O(h⁵) per
 // sub-step, far below the observer's own Δ³/12 β̈ per period (measured: the residual's error grows
 // 17-fold from Δ = 1 ms to 4 ms, the trapezoid's Δ², not the plant's).
-class Arm {
+class Plant {
  public:
-  Arm(const Model& model, const Eigen::VectorXd& q0) : model_(model), data_(model), q_(q0), v_(Eigen::VectorXd::Zero(model.nv())) {}
+  Plant(const Model& model, const Eigen::VectorXd& q0) : model_(model), data_(model), q_(q0), v_(Eigen::VectorXd::Zero(model.nv())) {}
 
   void advance(const Eigen::VectorXd& torque, double period, int sub_steps = 10) {
     const double h = period / sub_steps;
@@ -107,21 +110,22 @@ class QuadratureBound {
   Eigen::VectorXd previous_, before_;
 };
 
-class MomentumObserverResponse : public ::testing::TestWithParam<MomentumObserverSettings> {};
+// On each arm (tests/support/arms.hpp), at each gain and period: the bounds are the observer's, not an arm's.
+class MomentumObserverResponse : public ::testing::TestWithParam<std::tuple<test::Arm, MomentumObserverSettings>> {};
 
 // A constant τ_ext on four joints, the arm held by the tracking controller about a fixed posture:
 // r_k = τ_ext (1 − (1 − K_O Δ)^k) within the quadrature bound, and within K_O Δ e^{K_O Δ − 1}/2 |τ_ext|
 // more of the continuous τ_ext (1 − e^{−K_O t}) (0 ≤ e^{−xk} − (1−x)^k ≤ k e^{−x(k−1)} x²/2, largest
 // at k = 1/x); after 10/K_O, within (1 − K_O Δ)^{10/(K_O Δ)} ≤ e^{−10} < 5e-5 of τ_ext, plus the bound.
 TEST_P(MomentumObserverResponse, ConvergesFirstOrderToAConstantExternalTorque) {
-  const Model model = loadUrdf(kLwr);
+  const Model& model = *std::get<0>(GetParam()).model();
   Data data(model);
-  const MomentumObserverSettings settings = GetParam();
+  const MomentumObserverSettings settings = std::get<1>(GetParam());
   MomentumObserver observer(model, settings);
   Eigen::VectorXd tau_ext(7);
   tau_ext << 2.0, 5.0, 0.0, -3.0, 0.0, 1.5, 0.0;
-  const Eigen::VectorXd q_ref = startPosture(), zero = Eigen::VectorXd::Zero(7);
-  Arm arm(model, q_ref);
+  const Eigen::VectorXd q_ref = std::get<0>(GetParam()).carried(startPosture()), zero = Eigen::VectorXd::Zero(7);
+  Plant arm(model, q_ref);
   observer.reset(arm.q(), arm.v());
   QuadratureBound bound;
   bound.add(coriolisTransposeTimesVelocity(model, data, arm.q(), arm.v()) - gravityTorque(model, data, arm.q()));
@@ -155,25 +159,28 @@ TEST_P(MomentumObserverResponse, ConvergesFirstOrderToAConstantExternalTorque) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GainsAndPeriods, MomentumObserverResponse,
-                         ::testing::Values(MomentumObserverSettings{20.0, 1e-3}, MomentumObserverSettings{100.0, 1e-3},
-                                           MomentumObserverSettings{500.0, 1e-3}, MomentumObserverSettings{100.0, 4e-3}),
-                         [](const ::testing::TestParamInfo<MomentumObserverSettings>& info) {
-                           return "K" + std::to_string(static_cast<int>(info.param.gain)) + "_dt" +
-                                  std::to_string(static_cast<int>(std::lround(info.param.sample_period * 1e3))) + "ms";
+                         ::testing::Combine(::testing::ValuesIn(test::arms()),
+                                            ::testing::Values(MomentumObserverSettings{20.0, 1e-3}, MomentumObserverSettings{100.0, 1e-3},
+                                                              MomentumObserverSettings{500.0, 1e-3}, MomentumObserverSettings{100.0, 4e-3})),
+                         [](const ::testing::TestParamInfo<std::tuple<test::Arm, MomentumObserverSettings>>& info) {
+                           const test::Arm& arm = std::get<0>(info.param);
+                           const MomentumObserverSettings& settings = std::get<1>(info.param);
+                           return arm.name + "_K" + std::to_string(static_cast<int>(settings.gain)) + "_dt" +
+                                  std::to_string(static_cast<int>(std::lround(settings.sample_period * 1e3))) + "ms";
                          });
 
 // No τ_ext, every joint tracking 0.3 rad sinusoids at 0.5 Hz (≈ 0.94 rad/s peak) for 4 s: the residual
 // stays within the quadrature bound Δ²/12 max|β̈| of the header, whatever K_O.
 TEST_P(MomentumObserverResponse, StaysNearZeroInFreeMotion) {
-  const Model model = loadUrdf(kLwr);
+  const Model& model = *std::get<0>(GetParam()).model();
   Data data(model);
-  const MomentumObserverSettings settings = GetParam();
+  const MomentumObserverSettings settings = std::get<1>(GetParam());
   MomentumObserver observer(model, settings);
-  const Eigen::VectorXd q0 = startPosture();
+  const Eigen::VectorXd q0 = std::get<0>(GetParam()).carried(startPosture());
   Eigen::VectorXd phase(7);
   phase << 0.0, 0.9, 1.8, 2.7, 3.6, 4.5, 5.4;
   const double amplitude = 0.3, omega = 2.0 * M_PI * 0.5;
-  Arm arm(model, q0);
+  Plant arm(model, q0);
   observer.reset(arm.q(), arm.v());
   QuadratureBound bound;
   bound.add(coriolisTransposeTimesVelocity(model, data, arm.q(), arm.v()) - gravityTorque(model, data, arm.q()));
@@ -248,7 +255,7 @@ TEST(MomentumObserver, RefusesANonFiniteSampleAndKeepsItsState) {
   Eigen::VectorXd tau_ext = Eigen::VectorXd::Zero(7);
   tau_ext(1) = 4.0;
   const Eigen::VectorXd q_ref = startPosture(), zero = Eigen::VectorXd::Zero(7);
-  Arm arm(model, q_ref);
+  Plant arm(model, q_ref);
   observer.reset(arm.q(), arm.v());
   Eigen::VectorXd tau;
   for (int k = 0; k < 20; ++k) {
