@@ -1,6 +1,6 @@
 #pragma once
-// Inputs shared by the controller's real-time and fault tests: the LWR under the benchmark OCP's
-// settings, a reference whose segments switch while the tests run and that can be made to read
+// Inputs shared by the controller's tests: an arm (tests/support/arms.hpp) at its test posture under
+// the benchmark OCP's settings, a reference whose segments switch while the tests run and that can be made to read
 // NaN, points on the links' collision surfaces, and a scripted sequence of updates in which
 // contacts (0, 1, 2 and 7) appear, move to another point, move to another link and vanish, mixed
 // with faults. Test glue only: it allocates freely; the tests measure Controller::update alone.
@@ -14,19 +14,29 @@
 
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/mpc/controller.hpp"
+#include "support/arms.hpp"
 #include "support/benchmark_ocp.hpp"
 
 namespace cfmpc::test {
 
-inline std::shared_ptr<const Model> lwr() {
-  static const auto model = std::make_shared<const Model>(loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf"));
-  return model;
-}
-
 inline Eigen::Vector3d flangePosition(const Model& model, const Eigen::VectorXd& q) {
   Data d(model);
   forwardKinematics(model, d, q);
-  return framePlacement(model, d, model.frameIndex("lwr_flange")).translation;
+  return framePlacement(model, d, model.tipFrameIndex()).translation;
+}
+
+// The benchmark OCP's settings (tests/support/benchmark_ocp.hpp) on `arm`: its flange as the end effector.
+inline ContactOcpSettings ocpSettings(const Arm& arm) {
+  ContactOcpSettings s = benchmark_ocp::settings();
+  s.end_effector_frame = arm.end_effector_frame;
+  return s;
+}
+
+// The arm at rest at its test posture: x = (q, 0), 2n.
+inline Eigen::VectorXd restState(const Arm& arm) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(14);
+  x.head(7) = arm.posture;
+  return x;
 }
 
 // A point on the surface of the link's first collision shape (a sphere or a cylinder about its z),
@@ -95,13 +105,14 @@ inline std::vector<PiecewiseTrajectory::Segment> switchingSegments(const Eigen::
   return {hold, line, circle, last};
 }
 
-// The controller of the tests: the benchmark OCP (barrier on links 1..7 at 15 N), one solver
-// iteration per update as in the scenarios, the switching reference.
+// The controller of the tests on `arm`: the benchmark OCP (barrier on links 1..7 at 15 N), one solver
+// iteration per update as in the scenarios, the switching reference, from the arm's posture at rest.
 struct ControllerRig {
-  explicit ControllerRig(int max_iterations = 1) : model(lwr()), plant(*model), x(benchmark_ocp::initialState()) {
+  explicit ControllerRig(const Arm& arm = lwr4plus(), int max_iterations = 1)
+      : model(arm.model()), plant(*model), x(restState(arm)) {
     start = flangePosition(*model, x.head(7));
     target = start + Eigen::Vector3d(0.06, 0.06, -0.05);
-    settings.ocp = benchmark_ocp::settings();
+    settings.ocp = ocpSettings(arm);
     settings.solver.max_iterations = max_iterations;
     reference = std::make_shared<FaultyReference>(switchingSegments(start, target));
     controller = std::make_unique<Controller>(model, settings, reference);

@@ -1,6 +1,7 @@
 // The MPC controller in closed loop with a plain forward-dynamics plant: it tracks, it ingests
 // feedback as springs, it answers faults with a status and a finite, limited command, and its update
-// allocates nothing.
+// allocates nothing. On each arm (tests/support/arms.hpp), but for the benchmark protocol's figures,
+// measured on the LWR.
 
 #include <gtest/gtest.h>
 
@@ -11,23 +12,16 @@
 #include "cfmpc/dynamics/forward_dynamics.hpp"
 #include "cfmpc/model/effort_limits.hpp"
 #include "cfmpc/mpc/controller.hpp"
-#include "support/benchmark_ocp.hpp"
+#include "controller_cases.hpp"
 #include "support/count_allocations.hpp"
 #include "support/mpc_protocol.hpp"
 
 namespace cfmpc {
 namespace {
 
-std::shared_ptr<const Model> lwr() {
-  static const auto model = std::make_shared<const Model>(loadUrdf(CFMPC_MODEL_DIR "/lwr4plus.urdf"));
-  return model;
-}
-
-Eigen::Vector3d flangePosition(const Model& model, const Eigen::VectorXd& q) {
-  Data d(model);
-  forwardKinematics(model, d, q);
-  return framePlacement(model, d, model.frameIndex("lwr_flange")).translation;
-}
+using test::Arm;
+using test::flangePosition;
+using test::surfacePointInLink;
 
 std::shared_ptr<PiecewiseTrajectory> hold(const Eigen::Vector3d& p) {
   PiecewiseTrajectory::Segment s;
@@ -47,10 +41,11 @@ void plantStep(const Model& model, Data& data, Eigen::VectorXd& x, const Eigen::
   }
 }
 
+// The controller on an arm at rest at its posture, holding a target 9.8 cm from its flange.
 struct Loop {
-  Loop() : model(lwr()), plant(*model), x(benchmark_ocp::initialState()) {
+  explicit Loop(const Arm& arm = test::lwr4plus()) : model(arm.model()), plant(*model), x(test::restState(arm)) {
     target = flangePosition(*model, x.head(7)) + Eigen::Vector3d(0.06, 0.06, -0.05);
-    settings.ocp = benchmark_ocp::settings();
+    settings.ocp = test::ocpSettings(arm);
     settings.solver.max_iterations = 1;
     controller = std::make_unique<Controller>(model, settings, hold(target));
   }
@@ -62,8 +57,10 @@ struct Loop {
   std::unique_ptr<Controller> controller;
 };
 
-TEST(Controller, TracksATargetInClosedLoop) {
-  Loop loop;
+class ControllerOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(ControllerOnEachArm, TracksATargetInClosedLoop) {
+  Loop loop(GetParam());
   for (int i = 0; i < 1000; ++i) {
     const Command& c = loop.controller->update(1e-3 * i, loop.x, {});
     ASSERT_EQ(c.status, ControllerStatus::Ok) << "update " << i;
@@ -74,8 +71,8 @@ TEST(Controller, TracksATargetInClosedLoop) {
   EXPECT_LT((flangePosition(*loop.model, loop.x.head(7)) - loop.target).norm(), 1e-3);
 }
 
-TEST(Controller, NonFiniteStateGivesGravityCompensationThenRecovers) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, NonFiniteStateGivesGravityCompensationThenRecovers) {
+  Loop loop(GetParam());
   loop.controller->update(0.0, loop.x, {});
   Eigen::VectorXd bad = loop.x;
   bad(9) = std::numeric_limits<double>::quiet_NaN();
@@ -90,11 +87,12 @@ TEST(Controller, NonFiniteStateGivesGravityCompensationThenRecovers) {
   EXPECT_EQ(loop.controller->update(2e-3, loop.x, {}).status, ControllerStatus::Ok);
 }
 
-TEST(Controller, FeedbackBecomesSpringsAndBadFeedbackIsRejected) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, FeedbackBecomesSpringsAndBadFeedbackIsRejected) {
+  Loop loop(GetParam());
   Data d(*loop.model);
   forwardKinematics(*loop.model, d, loop.x.head(7));
-  const Eigen::Vector3d on_link3 = pointPosition(d, 3, Eigen::Vector3d(0.065, 0.0, 0.1));
+  // On link 3's cylinder, halfway along it (the LWR's at (0.065, 0, 0.1) in the link frame).
+  const Eigen::Vector3d on_link3 = pointPosition(d, 3, surfacePointInLink(*loop.model, 3, 0.0));
   const ContactFeedback good{3, on_link3, Eigen::Vector3d(-8.0, 0.0, 0.0)};
   std::vector<ContactFeedback> feedback{good};
   const Command& c1 = loop.controller->update(0.0, loop.x, feedback);
@@ -113,7 +111,7 @@ TEST(Controller, FeedbackBecomesSpringsAndBadFeedbackIsRejected) {
   // An unknown link, a point 30 cm off link 5, a duplicate, and 10 kN: all rejected.
   feedback = {good, ContactFeedback{9, on_link3, Eigen::Vector3d(1, 0, 0)},
               ContactFeedback{5, on_link3 + Eigen::Vector3d(0.3, 0.3, 0.3), Eigen::Vector3d(5, 0, 0)}, good,
-              ContactFeedback{6, pointPosition(d, 6, Eigen::Vector3d(0.07, 0, 0)), Eigen::Vector3d(1e4, 0, 0)}};
+              ContactFeedback{6, pointPosition(d, 6, surfacePointInLink(*loop.model, 6, 0.0)), Eigen::Vector3d(1e4, 0, 0)}};
   const Command& c3 = loop.controller->update(2e-3, loop.x, feedback);
   EXPECT_EQ(c3.status, ControllerStatus::FeedbackRejected);
   EXPECT_EQ(c3.rejected_feedback, 4);
@@ -132,14 +130,14 @@ TEST(Controller, FeedbackBecomesSpringsAndBadFeedbackIsRejected) {
 // normal is m/‖m‖ for the low-passed unit vector m ← m + α (λ̃/|λ̃| − m), α = 1 − e^(−Δt/τ_f); its
 // magnitude and its point are the feedback's own; a contact that (re)appears starts from its
 // measurement.
-TEST(Controller, ForceDirectionFilterLowPassesTheSpringNormalOnly) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, ForceDirectionFilterLowPassesTheSpringNormalOnly) {
+  Loop loop(GetParam());
   const double tau = 0.02, k_env = loop.settings.environment_stiffness;
   loop.settings.force_direction_time_constant = tau;
   Controller controller(loop.model, loop.settings, hold(loop.target));
   Data d(*loop.model);
   forwardKinematics(*loop.model, d, loop.x.head(7));
-  const Eigen::Vector3d local_a(0.065, 0.0, 0.1), local_b(0.0, 0.065, 0.12);
+  const Eigen::Vector3d local_a = surfacePointInLink(*loop.model, 3, 0.0), local_b = surfacePointInLink(*loop.model, 3, 0.5 * M_PI, 0.2);
   const Eigen::Vector3d point_a = pointPosition(d, 3, local_a), point_b = pointPosition(d, 3, local_b);
   const auto spring = [&] { return controller.ocp().contacts().onLink(3); };
   const auto normal = [](const SpringContact& s) -> Eigen::Vector3d { return s.frame_rotation.col(2); };
@@ -209,14 +207,14 @@ TEST(Controller, RejectsABadForceDirectionTimeConstant) {
 // Rigid contacts (ControllerSettings::contact_model, docs/notes/rigid-contacts.md): one-sided springs
 // that outlive their feedback by the persistence, and stiffness estimated from the feedback between
 // k_env and m_eff (ω_max/Δt)².
-TEST(Controller, OneSidedSpringsPersistAfterTheirFeedbackEnds) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, OneSidedSpringsPersistAfterTheirFeedbackEnds) {
+  Loop loop(GetParam());
   loop.settings.contact_model.smoothing_force = 1.0;
   loop.settings.contact_model.persistence = 0.1;
   Controller controller(loop.model, loop.settings, hold(loop.target));
   Data d(*loop.model);
   forwardKinematics(*loop.model, d, loop.x.head(7));
-  const ContactFeedback touch{3, pointPosition(d, 3, Eigen::Vector3d(0.065, 0.0, 0.1)), Eigen::Vector3d(-8.0, 0.0, 0.0)};
+  const ContactFeedback touch{3, pointPosition(d, 3, surfacePointInLink(*loop.model, 3, 0.0)), Eigen::Vector3d(-8.0, 0.0, 0.0)};
   const ContactSet& set = controller.ocp().contacts();
   controller.update(0.0, loop.x, std::vector<ContactFeedback>{touch});
   ASSERT_TRUE(set.isActive(3));
@@ -244,8 +242,8 @@ TEST(Controller, OneSidedSpringsPersistAfterTheirFeedbackEnds) {
 // contact: the first spring already has the upper bound m_eff (ω_max/Δt)², m_eff = 1/(nᵀ J M⁻¹ Jᵀ n)
 // at x̃ (checked here against a direct solve). Growing force at a fixed configuration keeps it there.
 // With the estimate off, k_env.
-TEST(Controller, EstimatedStiffnessOfARigidContactIsTheNodesBound) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, EstimatedStiffnessOfARigidContactIsTheNodesBound) {
+  Loop loop(GetParam());
   loop.settings.contact_model.estimate_stiffness = true;
   loop.settings.contact_model.maximum_step_frequency = 1.3;
   Controller controller(loop.model, loop.settings, hold(loop.target));
@@ -253,7 +251,7 @@ TEST(Controller, EstimatedStiffnessOfARigidContactIsTheNodesBound) {
   Data d(model);
   const Eigen::VectorXd q = loop.x.head(7);
   forwardKinematics(model, d, q);
-  const Eigen::Vector3d local(0.065, 0.0, 0.1), n(-1.0, 0.0, 0.0);
+  const Eigen::Vector3d local = surfacePointInLink(model, 3, 0.0), n(-1.0, 0.0, 0.0);
   const Eigen::Vector3d point = pointPosition(d, 3, local);
   Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, 7);
   pointJacobian(d, 3, local, J);
@@ -301,17 +299,18 @@ TEST(Controller, RejectsBadContactModelSettings) {
 // the link's surface normal, with the prior's cone or the one its force needs; one whose point moves
 // along the surface slides; on an edge of the link's shapes the force gives the normal, less its
 // kinetic friction where the point slides.
-TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves) {
+  Loop loop(GetParam());
   loop.settings.contact_model.smoothing_force = 1.0;
   loop.settings.contact_model.friction_coefficient = 0.5;
   Controller controller(loop.model, loop.settings, hold(loop.target));
   const Model& model = *loop.model;
   Data d(model);
   forwardKinematics(model, d, loop.x.head(7));
-  const Eigen::Matrix3d R3 = d.link_placement[3].rotation;
-  // On link 3's cylinder (radius 6.5 cm about its z axis), whose outward normal there is the link's x.
-  const Eigen::Vector3d point = pointPosition(d, 3, Eigen::Vector3d(0.065, 0.0, 0.1));
+  // On link 3's cylinder (the LWR's: radius 6.5 cm about the link's z), whose outward normal there is
+  // the cylinder's x.
+  const Eigen::Matrix3d R3 = d.link_placement[3].rotation * model.link(3).collision_shapes.front().placement.rotation;
+  const Eigen::Vector3d point = pointPosition(d, 3, surfacePointInLink(model, 3, 0.0));
   const Eigen::Vector3d inward = -R3.col(0), along = R3.col(2);
   const ContactSet& set = controller.ocp().contacts();
   Eigen::VectorXd x = loop.x;
@@ -337,11 +336,14 @@ TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves
   EXPECT_FALSE(set.onLink(3).frictional());
   EXPECT_TRUE(set.onLink(3).normal().isApprox(inward, 1e-12));
   EXPECT_NEAR((set.onLink(3).force(point) - stuck.force).norm(), 0.0, 1e-12);
-  // On the rim of link 7's flange cylinder (radius 4 cm, its face at z = 7.8 cm) the surface normal is
-  // no normal: the spring is oriented by λ̃.
+  // On the rim of link 7's flange cylinder (the LWR's: radius 4 cm, its face at z = 7.8 cm) the
+  // surface normal is no normal: the spring is oriented by λ̃.
   x(7) = 0.0;
-  const Eigen::Vector3d rim = pointPosition(d, 7, Eigen::Vector3d(0.04, 0.0, 0.078));
-  const Eigen::Vector3d pushed = -d.link_placement[7].rotation * Eigen::Vector3d(1.0, 0.0, 1.0).normalized();
+  const CollisionShape& flange = model.link(7).collision_shapes.front();
+  const Eigen::Vector3d rim_in_link = flange.placement.act(Eigen::Vector3d(flange.radius, 0.0, 0.5 * flange.length));
+  const Eigen::Vector3d rim = pointPosition(d, 7, rim_in_link);
+  const Eigen::Vector3d pushed =
+      -d.link_placement[7].rotation * flange.placement.rotation * Eigen::Vector3d(1.0, 0.0, 1.0).normalized();
   controller.update(3e-3, x, std::vector<ContactFeedback>{{7, rim, 8.0 * pushed}});
   EXPECT_TRUE(set.onLink(7).normal().isApprox(pushed, 1e-12));
   EXPECT_NEAR((set.onLink(7).force(rim) - 8.0 * pushed).norm(), 0.0, 1e-12);
@@ -350,7 +352,7 @@ TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves
   // leaves the spring's depth unchanged.
   x(7) = 0.2;
   Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, 7);
-  pointJacobian(d, 7, Eigen::Vector3d(0.04, 0.0, 0.078), J);
+  pointJacobian(d, 7, rim_in_link, J);
   const Eigen::Vector3d motion = (J * x.tail(7)).normalized();
   const Eigen::Vector3d wall = pushed - pushed.dot(motion) * motion;  // ⟂ the motion
   const Eigen::Vector3d dragged = 10.0 * wall.normalized() - 4.0 * motion;  // μ = 0.4
@@ -373,13 +375,13 @@ TEST(Controller, FrictionSpringsStickOnTheSurfaceNormalAndSlideWhenThePointMoves
   EXPECT_TRUE(normal_only.ocp().contacts().onLink(3).normal().isApprox(stuck.force.normalized(), 1e-12));
 }
 
-TEST(Controller, WithoutContactFeedbackTheOcpHasNoContacts) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, WithoutContactFeedbackTheOcpHasNoContacts) {
+  Loop loop(GetParam());
   loop.settings.use_contact_feedback = false;
   Controller controller(loop.model, loop.settings, hold(loop.target));
   Data d(*loop.model);
   forwardKinematics(*loop.model, d, loop.x.head(7));
-  const ContactFeedback f{3, pointPosition(d, 3, Eigen::Vector3d(0.065, 0, 0.1)), Eigen::Vector3d(-8, 0, 0)};
+  const ContactFeedback f{3, pointPosition(d, 3, surfacePointInLink(*loop.model, 3, 0.0)), Eigen::Vector3d(-8, 0, 0)};
   EXPECT_EQ(controller.update(0.0, loop.x, std::vector<ContactFeedback>{f}).active_contacts, 0);
 }
 
@@ -393,8 +395,8 @@ TEST(CountAllocations, SeesHeapAllocations) {
 
 // update() after construction allocates nothing, with contacts appearing, moving between links and
 // vanishing (0, 1, 2 and 7 contacts), and with faults; with and without the force-direction filter.
-TEST(Controller, UpdateAllocatesNothing) {
-  Loop loop;
+TEST_P(ControllerOnEachArm, UpdateAllocatesNothing) {
+  Loop loop(GetParam());
   Data d(*loop.model);
   forwardKinematics(*loop.model, d, loop.x.head(7));
   std::vector<std::vector<ContactFeedback>> sets(4);
@@ -445,6 +447,7 @@ TEST(Controller, UpdateAllocatesNothing) {
 // land deep inside; the closer the guess, the rarer that is. Measured: previous solution, 242 of 299
 // updates take α = 1 and 54 cut it below 0.1, converged in 1.28 iterations on average; interpolated,
 // 135 and 127, converged in 2.04.
+// LWR-only: the benchmark problem (docs/benchmark-ocp.md) is the LWR's, and these step counts were measured on it.
 struct ProtocolSteps {
   int updates = 0, full_steps = 0, short_steps = 0;
   double iterations = 0.0;
@@ -482,6 +485,8 @@ TEST(Controller, TwoSpringBenchmarkWarmStartedFromThePreviousSolutionTakesFullSt
   RecordProperty("full_steps_interpolated", interpolated.full_steps);
   RecordProperty("converged_iterations_previous_solution", std::to_string(converged.iterations));
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, ControllerOnEachArm, ::testing::ValuesIn(test::arms()), test::ArmName());
 
 }  // namespace
 }  // namespace cfmpc

@@ -29,9 +29,11 @@ TEST(ControllerEigenNoMalloc, CheckFiresOnAllocation) {
   EXPECT_EQ(v.size(), 100);
 }
 
-TEST(ControllerEigenNoMalloc, EveryUpdateAllocatesNothingPerEigen) {
+class ControllerEigenNoMallocOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(ControllerEigenNoMallocOnEachArm, EveryUpdateAllocatesNothingPerEigen) {
   cfmpc_test::eigen_assertion_failures = 0;
-  ControllerRig rig;
+  ControllerRig rig(GetParam());
   EXPECT_EQ(cfmpc_test::eigen_assertion_failures.load(), 0);  // Eigen's size checks, during construction
   Eigen::VectorXd u(7);
   for (int i = 0; i < kScriptedUpdates; ++i) {
@@ -46,6 +48,8 @@ TEST(ControllerEigenNoMalloc, EveryUpdateAllocatesNothingPerEigen) {
     ASSERT_TRUE(rig.plantStep(command.torque)) << "update " << i;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, ControllerEigenNoMallocOnEachArm, ::testing::ValuesIn(arms()), ArmName());
 
 }  // namespace
 }  // namespace cfmpc::test

@@ -4,7 +4,7 @@
 // hundreds cannot hide. The script (controller_cases.hpp) has 0, 1, 2 and 7 contacts appearing,
 // moving to another point and to another link and vanishing, a reference switching segments, and
 // faults (non-finite feedback, unknown links, non-finite states, a NaN reference), in closed loop
-// with a forward-dynamics plant.
+// with a forward-dynamics plant. On each arm (tests/support/arms.hpp): nothing here is one arm's.
 
 #include <gtest/gtest.h>
 
@@ -31,8 +31,10 @@ TEST(ControllerRealTime, CounterSeesAllocations) {
   EXPECT_GE(seen, 3);  // the vector object, its buffer, Eigen's buffer
 }
 
-TEST(ControllerRealTime, EveryUpdateAllocatesNothingAndThrowsNothing) {
-  ControllerRig rig;
+class ControllerRealTimeOnEachArm : public ::testing::TestWithParam<Arm> {};
+
+TEST_P(ControllerRealTimeOnEachArm, EveryUpdateAllocatesNothingAndThrowsNothing) {
+  ControllerRig rig(GetParam());
   Eigen::VectorXd u(7);
   std::vector<ControllerStatus> seen_status;
   int max_contacts = 0, updates_with_seven = 0;
@@ -74,8 +76,8 @@ TEST(ControllerRealTime, EveryUpdateAllocatesNothingAndThrowsNothing) {
 // The offset-free update: a known joint torque each update (changing, and once not finite), and an
 // identified payload's inertia put into the controller's model every tenth update, take the same
 // allocation-free, throw-free path.
-TEST(ControllerRealTime, OffsetFreeUpdatesAllocateNothing) {
-  ControllerRig rig;
+TEST_P(ControllerRealTimeOnEachArm, OffsetFreeUpdatesAllocateNothing) {
+  ControllerRig rig(GetParam());
   Eigen::VectorXd d(7), bad = Eigen::VectorXd::Constant(7, std::numeric_limits<double>::quiet_NaN());
   const Inertia nominal = rig.model->link(7).inertia;
   const Inertia with_payload = nominal + Inertia{0.8, Eigen::Vector3d(0.0, 0.01, 0.12), Eigen::Matrix3d::Zero()};
@@ -109,8 +111,8 @@ TEST(ControllerRealTime, OffsetFreeUpdatesAllocateNothing) {
 
 // A solve that fails (a state so fast the rollout overflows, let through by switching off the
 // plausibility check) and a solve cut by its time budget take the same allocation-free path.
-TEST(ControllerRealTime, FailedAndTimeLimitedSolvesAllocateNothing) {
-  ControllerRig rig;
+TEST_P(ControllerRealTimeOnEachArm, FailedAndTimeLimitedSolvesAllocateNothing) {
+  ControllerRig rig(GetParam());
   BoxFddpSettings budget = rig.settings.solver;
   budget.max_iterations = 10;
   budget.time_budget = 1e-9;
@@ -142,6 +144,8 @@ TEST(ControllerRealTime, FailedAndTimeLimitedSolvesAllocateNothing) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Arms, ControllerRealTimeOnEachArm, ::testing::ValuesIn(arms()), ArmName());
 
 }  // namespace
 }  // namespace cfmpc::test

@@ -4,6 +4,8 @@
 //
 // No timing is asserted: the closed-loop tests check invariants (finite torques within the limits,
 // counters that add up, solutions used, no fallback once solving), and print the counters.
+// On the LWR's obstacle only: the runner adds threads, not arm dynamics, to the Controller, which runs
+// on each arm in test_controller*.cpp; its real-time loops are run once, on a machine shared by others.
 
 #include <gtest/gtest.h>
 
