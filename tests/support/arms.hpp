@@ -26,10 +26,12 @@ struct Arm {
   std::string name;                // the test-name suffix: Lwr4Plus, Iiwa14
   std::string urdf;                // the model's file
   std::string end_effector_frame;  // its flange, the model's tip frame
+  // The signs that carry an LWR posture over to this arm, q = s ∘ q_LWR: all +1 on the LWR; on the
+  // iiwa −1 for joints 2, 4 and 6, whose axes turn the other way (models/iiwa14.md, §1).
+  Eigen::VectorXd lwr_signs;       // 7
   // A posture with the elbow bent, away from the joint limits and from singularities: the benchmark
-  // OCP's x₀ (docs/benchmark-ocp.md) on the LWR; the same pose on the iiwa, whose axes 2, 4 and 6 turn
-  // the other way (models/iiwa14.md, §1), so q2, q4, q6 negated.
-  Eigen::VectorXd posture;          // 7 [rad]
+  // OCP's x₀ (docs/benchmark-ocp.md) on the LWR, carried over.
+  Eigen::VectorXd posture;         // 7 [rad]
   std::vector<std::string> links;  // the names of links 1..7, those contact feedback names by index
 
   // The model, loaded once per file and shared by the tests.
@@ -39,24 +41,22 @@ struct Arm {
     if (!model) model = std::make_shared<const Model>(loadUrdf(urdf));
     return model;
   }
-  // The posture with q2, q4, q6 negated on the iiwa: another LWR posture `q` carried over to this arm.
-  Eigen::VectorXd carried(const Eigen::VectorXd& q) const {
-    Eigen::VectorXd out = q;
-    if (name == "Iiwa14") out(1) = -q(1), out(3) = -q(3), out(5) = -q(5);
-    return out;
-  }
+  // Another LWR posture `q` carried over to this arm: s ∘ q.
+  Eigen::VectorXd carried(const Eigen::VectorXd& q) const { return lwr_signs.cwiseProduct(q); }
 };
 
+// The benchmark OCP's x₀ configuration on the LWR (tests/support/benchmark_ocp.hpp).
+inline Eigen::VectorXd lwrPosture() { return (Eigen::VectorXd(7) << 0.1, 0.6, -0.1, -1.2, 0.1, 0.8, 0.0).finished(); }
+
 inline const Arm& lwr4plus() {
-  static const Arm arm{"Lwr4Plus", CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_flange",
-                       (Eigen::VectorXd(7) << 0.1, 0.6, -0.1, -1.2, 0.1, 0.8, 0.0).finished(),
+  static const Arm arm{"Lwr4Plus", CFMPC_MODEL_DIR "/lwr4plus.urdf", "lwr_flange", Eigen::VectorXd::Ones(7), lwrPosture(),
                        {"lwr_link_1", "lwr_link_2", "lwr_link_3", "lwr_link_4", "lwr_link_5", "lwr_link_6", "lwr_link_7"}};
   return arm;
 }
 
 inline const Arm& iiwa14() {
-  static const Arm arm{"Iiwa14", CFMPC_MODEL_DIR "/iiwa14.urdf", "iiwa_flange",
-                       (Eigen::VectorXd(7) << 0.1, -0.6, -0.1, 1.2, 0.1, -0.8, 0.0).finished(),
+  static const Eigen::VectorXd signs = (Eigen::VectorXd(7) << 1, -1, 1, -1, 1, -1, 1).finished();
+  static const Arm arm{"Iiwa14", CFMPC_MODEL_DIR "/iiwa14.urdf", "iiwa_flange", signs, signs.cwiseProduct(lwrPosture()),
                        {"iiwa_link_1", "iiwa_link_2", "iiwa_link_3", "iiwa_link_4", "iiwa_link_5", "iiwa_link_6", "iiwa_link_7"}};
   return arm;
 }
