@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <ostream>
 #include <tuple>
 
 #include "controller_cases.hpp"
@@ -39,6 +40,9 @@ struct FaultCase {
   std::function<void(ControllerSettings&)> configure = nullptr;  // settings of all three controllers
   int expected_solver_status = -1;   // a SolverStatus to check, −1: not checked
 };
+
+// gtest prints a case by its name, not its bytes.
+void PrintTo(const FaultCase& fault, std::ostream* out) { *out << fault.name; }
 
 std::vector<ContactFeedback> goodFeedback(ControllerRig& rig) { return {rig.feedbackOn(3, 0.0, 0.2, 6.0)}; }
 
