@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cfmpc/solver/detail/backward_pass_kernels.hpp"
+#include "cfmpc/solver/detail/matrix_vector_product.hpp"
 #include "cfmpc/solver/warm_start.hpp"
 
 namespace cfmpc {
@@ -241,7 +242,7 @@ bool BoxFddp::backwardPass() {
     if (feasible_) {
       Vx_next_ = Vx_[t + 1];
     } else {
-      Vxx_gap_[t + 1].noalias() = Vxx_[t + 1] * gaps_[t + 1];
+      detail::matrixVectorProduct<false>(Vxx_[t + 1], gaps_[t + 1], Vxx_gap_[t + 1]);
       Vx_next_ = Vx_[t + 1] + Vxx_gap_[t + 1];
     }
     const EulerStepStructure& euler = d.euler;
@@ -258,7 +259,7 @@ bool BoxFddp::backwardPass() {
       detail::withNodeKernels(nx_, w.Qu.size(), [&](auto kernels) {
         decltype(kernels)::updateValue(w.Qx, w.Qxx, w.Qxu, k_[t], K_[t], Vx_[t], Vxx_[t]);
       });
-      w.Quu_k.noalias() = w.Quu * k_[t];
+      detail::matrixVectorProduct<false>(w.Quu, k_[t], w.Quu_k);
       control_gradient_ += w.Qu.dot(k_[t]);
       control_curvature_ += k_[t].dot(w.Quu_k);
     }
@@ -268,7 +269,7 @@ bool BoxFddp::backwardPass() {
   gap_gradient_ = 0.0;
   gap_curvature_ = 0.0;
   if (!feasible_) {
-    Vxx_gap_[0].noalias() = Vxx_[0] * gaps_[0];
+    detail::matrixVectorProduct<false>(Vxx_[0], gaps_[0], Vxx_gap_[0]);
     for (size_t t = 0; t <= T; ++t) {
       gap_gradient_ += gaps_[t].dot(Vx_[t]);
       gap_curvature_ += gaps_[t].dot(Vxx_gap_[t]);
@@ -325,7 +326,7 @@ bool BoxFddp::tryStep(double alpha, double& trial_cost, double& gap_step_product
     state_step_ = xs_try_[t] - xs_[t];
     if (!feasible_) gap_step_product += Vxx_gap_[t].dot(state_step_);
     us_try_[t] = us_[t] + alpha * k_[t];
-    us_try_[t].noalias() += K_[t] * state_step_;
+    detail::matrixVectorProduct<true>(K_[t], state_step_, us_try_[t]);
     if (model.hasControlLimits()) us_try_[t] = us_try_[t].cwiseMax(model.controlLower()).cwiseMin(model.controlUpper());
     model.calc(data, xs_try_[t], us_try_[t]);
     if (!std::isfinite(data.cost) || !data.xnext.allFinite()) return false;

@@ -25,7 +25,9 @@ cfmpc_add_test(test_solver_box_fddp_lwr test_box_fddp_lwr.cpp)
 # replace dense ones for speed, against those dense products, and the solver with and without them on
 # the benchmark OCP.
 cfmpc_add_test(test_solver_box_fddp_euler_structure test_box_fddp_euler_structure.cpp)
-# The hand-written fixed-size products of those kernels and the box-QP's Cholesky factor, bit for bit against
+# The hand-written fixed-size products of those kernels, the box-QP's Cholesky factor and the matrix-vector
+# products of the box-QP, the value update and the rollout, bit for bit against
 # Eigen's, so that they move no figure.
 cfmpc_add_test(test_solver_lazy_product test_lazy_product.cpp)
 cfmpc_add_test(test_solver_llt_in_place test_llt_in_place.cpp)
+cfmpc_add_test(test_solver_matrix_vector_product test_matrix_vector_product.cpp)

@@ -17,6 +17,7 @@
 #include <limits>
 
 #include "cfmpc/solver/detail/llt_in_place.hpp"
+#include "cfmpc/solver/detail/matrix_vector_product.hpp"
 
 namespace cfmpc {
 
@@ -162,7 +163,7 @@ BoxQpStatus BoxQp::solve(const Eigen::MatrixBase<Hessian>& H, const Eigen::Matri
   if (n_ == 0) return BoxQpStatus::Converged;
   if (!std::isfinite(x.sum())) x.setZero();  // a warm start left over from a failed solve
   x = x.cwiseMax(lower).cwiseMin(upper);
-  hessian_times_trial_.noalias() = H * x;
+  detail::matrixVectorProduct<false>(H, x, hessian_times_trial_);
   double value = x.dot(0.5 * hessian_times_trial_ + g);
   const double hessian_scale = H.cwiseAbs().maxCoeff();
   const double gradient_scale = g.cwiseAbs().maxCoeff();
@@ -173,7 +174,7 @@ BoxQpStatus BoxQp::solve(const Eigen::MatrixBase<Hessian>& H, const Eigen::Matri
 
   for (iterations_ = 0; iterations_ <= settings_.max_iterations; ++iterations_) {
     gradient_ = g;
-    gradient_.noalias() += H * x;
+    detail::matrixVectorProduct<true>(H, x, gradient_);
     for (int i = 0; i < n_; ++i)
       free_(i) = !((x(i) <= lower(i) && gradient_(i) > 0.0) || (x(i) >= upper(i) && gradient_(i) < 0.0));
     if (!factor_valid || free_ != factored_free_) {
@@ -210,7 +211,7 @@ BoxQpStatus BoxQp::solve(const Eigen::MatrixBase<Hessian>& H, const Eigen::Matri
     bool accepted = false;
     while (step >= settings_.min_step) {
       trial_ = (x + step * direction_).cwiseMax(lower).cwiseMin(upper);
-      hessian_times_trial_.noalias() = H * trial_;
+      detail::matrixVectorProduct<false>(H, trial_, hessian_times_trial_);
       trial_value = trial_.dot(0.5 * hessian_times_trial_ + g);
       if (value - trial_value >= -settings_.armijo * step * directional_derivative) {
         accepted = true;
