@@ -10,18 +10,35 @@ namespace cfmpc {
 namespace {
 
 // out ← −A B for square n × n matrices, columns outermost so the innermost loop runs down contiguous
-// columns (which the compiler vectorizes; Eigen's dynamic lazy product does not). With N fixed the
-// loops unroll; the arithmetic is the same for every N.
+// columns (which the compiler vectorizes; Eigen's dynamic lazy product does not): each entry is
+// (0 − a_i0 b_0j) − a_i1 b_1j − …, in order of k. With N fixed the column is summed in a local array,
+// which the compiler keeps in registers and vectorizes (stores into out it must assume alias A and B);
+// the arithmetic is the same for every N.
 template <int N>
 void multiplyNegated(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, Eigen::MatrixXd& out) {
-  const Eigen::Index n = N == Eigen::Dynamic ? A.rows() : N;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double* o = out.col(j).data();
-    for (Eigen::Index i = 0; i < n; ++i) o[i] = 0.0;
-    for (Eigen::Index k = 0; k < n; ++k) {
-      const double b = B(k, j);
-      const double* a = A.col(k).data();
-      for (Eigen::Index i = 0; i < n; ++i) o[i] -= a[i] * b;
+  if constexpr (N == Eigen::Dynamic) {
+    const Eigen::Index n = A.rows();
+    for (Eigen::Index j = 0; j < n; ++j) {
+      double* o = out.col(j).data();
+      for (Eigen::Index i = 0; i < n; ++i) o[i] = 0.0;
+      for (Eigen::Index k = 0; k < n; ++k) {
+        const double b = B(k, j);
+        const double* a = A.col(k).data();
+        for (Eigen::Index i = 0; i < n; ++i) o[i] -= a[i] * b;
+      }
+    }
+  } else {
+    const double* a = A.data();
+    const double* b = B.data();
+    double* o = out.data();
+    for (int j = 0; j < N; ++j) {
+      double column[N];
+      for (int i = 0; i < N; ++i) column[i] = 0.0;
+      for (int k = 0; k < N; ++k) {
+        const double bkj = b[k + j * N];
+        for (int i = 0; i < N; ++i) column[i] -= a[i + k * N] * bkj;
+      }
+      for (int i = 0; i < N; ++i) o[i + j * N] = column[i];
     }
   }
 }
