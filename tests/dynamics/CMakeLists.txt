@@ -2,6 +2,8 @@ cfmpc_add_test(test_dynamics_derivatives test_derivatives.cpp)
 cfmpc_add_test(test_dynamics_identities test_identities.cpp)
 cfmpc_add_test(test_dynamics_argument_size test_argument_size.cpp)
 cfmpc_add_test(test_dynamics_coriolis_transpose test_coriolis_transpose.cpp)
+# The Cholesky kernels bit for bit against the plain loops they replaced.
+cfmpc_add_test(test_dynamics_cholesky test_cholesky.cpp)
 
 # Against Orocos KDL (reference chain built from the URDF by tests/reference/kdl_chain.cpp).
 find_package(orocos_kdl REQUIRED)
