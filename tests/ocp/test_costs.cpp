@@ -22,6 +22,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <iomanip>
 #include <limits>
@@ -222,6 +223,47 @@ class ManualNode {
   std::vector<SpringContact> springs_;
   std::vector<ContactState> states_;
 };
+
+// FramePositionCost::calcDiff at n = 7 forms w Jᵀr and w JᵀJ with its own loops: bit for bit Eigen's
+// products, which the figures were computed with. At q = 0 (where J has exact zeros, so that the sign of
+// a zero sum shows) and at random q, onto random L_x, L_xx.
+TEST(FramePosition, GaussNewtonTermsRoundAsEigensProductsBitForBit) {
+  const Model& model = test::lwr();
+  ASSERT_EQ(model.nv(), 7);
+  ManualNode sample(model);
+  FramePositionCost cost(model, 2.0);
+  const std::unique_ptr<CostData> data = cost.createData(model, model.nv());
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const auto fill = [&](Eigen::MatrixXd& M) { M = M.unaryExpr([&](double) { return uniform(rng); }); };
+  const auto bitwiseEqual = [](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+  };
+  for (int trial = 0; trial < 50; ++trial) {
+    if (trial > 0) {
+      sample.q = sample.q.unaryExpr([&](double) { return 2.0 * uniform(rng); });
+      forwardKinematics(model, sample.kinematics, sample.q);
+    }
+    cost.setReference(Eigen::Vector3d(uniform(rng), uniform(rng), uniform(rng)));
+    const NodeState node = sample.node();
+    ActionData actual(2 * model.nv(), model.nv());
+    Eigen::MatrixXd Lx(actual.Lx), Lxx(actual.Lxx);
+    fill(Lx), fill(Lxx);
+    if (trial % 2 == 1) Lx.setZero(), Lxx.setZero();
+    actual.Lx = Lx, actual.Lxx = Lxx;
+    const double scale = trial % 3 == 0 ? 1.0 : 0.025;
+    cost.calc(*data, node);
+    cost.calcDiff(*data, node, scale, actual);
+
+    Eigen::VectorXd expected_Lx = Lx;
+    Eigen::MatrixXd expected_Lxx = Lxx;
+    const double w = 2.0 * cost.weight() * scale;
+    expected_Lx.head(7).noalias() += w * data->residual_dq.transpose() * data->residual;
+    expected_Lxx.topLeftCorner(7, 7).noalias() += w * data->residual_dq.transpose() * data->residual_dq;
+    EXPECT_TRUE(bitwiseEqual(actual.Lx, expected_Lx)) << "trial " << trial;
+    EXPECT_TRUE(bitwiseEqual(actual.Lxx, expected_Lxx)) << "trial " << trial;
+  }
+}
 
 void expectAllZero(const ActionData& a) {
   EXPECT_TRUE((a.Lx.array() == 0.0).all() && (a.Lu.array() == 0.0).all() && (a.Lxx.array() == 0.0).all() &&
