@@ -49,21 +49,30 @@ struct NodeKernels {
     Map<NX, NX> Qxx(q.Qxx.data(), nx, nx);
     Map<NX, 1> Qx(q.Qx.data(), nx);
 
+    // Blocks of n rows or columns are taken with n fixed (topRows<N>), so that their sums unroll. Each
+    // sum with E is formed in one pass into the buffer that the product then accumulates onto (L + Eᵀ Y
+    // as L + Y on the top rows, L + (Δt Y_top + Y_bottom) on the bottom ones: Eigen's own bracketing of
+    // the copy-then-add it replaces), and a plain copy is passed to the product as its initial value
+    // instead of being made: the same operations in the same order, fewer passes over the 14 x 14 blocks.
     A_xT = ConstMap<N, NX>(e.acceleration_dx.data(), n, nx).transpose();
-    VG = c * V.leftCols(n) + dt * V.rightCols(n);
-    VFx.leftCols(n) = V.leftCols(n);
-    VFx.rightCols(n) = dt * V.leftCols(n) + V.rightCols(n);
-    lazyProduct<true>(VFx, VFx, VG, A_xT.transpose());
-    GtVFx = c * VFx.topRows(n) + dt * VFx.bottomRows(n);
-    Qxx = ConstMap<NX, NX>(d.Lxx.data(), nx, nx);
-    Qxx.topRows(n) += VFx.topRows(n);
-    Qxx.bottomRows(n) += dt * VFx.topRows(n) + VFx.bottomRows(n);
+    const auto V_q = V.template leftCols<N>(n), V_v = V.template rightCols<N>(n);
+    VG = c * V_q + dt * V_v;
+    VFx.template rightCols<N>(n) = dt * V_q + V_v;
+    lazyProduct<true>(VFx.template leftCols<N>(n), V_q, VG, A_xT.transpose().template leftCols<N>(n));
+    lazyProduct<true>(VFx.template rightCols<N>(n), VFx.template rightCols<N>(n), VG,
+                      A_xT.transpose().template rightCols<N>(n));
+    const auto VFx_q = VFx.template topRows<N>(n), VFx_v = VFx.template bottomRows<N>(n);
+    GtVFx = c * VFx_q + dt * VFx_v;
+    ConstMap<NX, NX> Lxx(d.Lxx.data(), nx, nx);
+    Qxx.template topRows<N>(n) = Lxx.template topRows<N>(n) + VFx_q;
+    Qxx.template bottomRows<N>(n) = Lxx.template bottomRows<N>(n) + (dt * VFx_q + VFx_v);
     lazyProduct<true>(Qxx, Qxx, A_xT, GtVFx);
 
-    Gtv = c * v.head(n) + dt * v.tail(n);
-    Qx = ConstMap<NX, 1>(d.Lx.data(), nx);
-    Qx.head(n) += v.head(n);
-    Qx.tail(n) += dt * v.head(n) + v.tail(n);
+    const auto v_q = v.template segment<N>(0, n), v_v = v.template segment<N>(n, n);
+    Gtv = c * v_q + dt * v_v;
+    ConstMap<NX, 1> Lx(d.Lx.data(), nx);
+    Qx.template segment<N>(0, n) = Lx.template segment<N>(0, n) + v_q;
+    Qx.template segment<N>(n, n) = Lx.template segment<N>(n, n) + (dt * v_q + v_v);
     lazyProduct<true>(Qx, Qx, A_xT, Gtv);
     if (nu == 0) return;
 
@@ -76,15 +85,14 @@ struct NodeKernels {
     Map<N, N> Quu(q.Quu.data(), nu, nu);
     A_uT = A_u.transpose();
     lazyProduct<false>(VFu, VFu, VG, A_u);
-    GtVFu = c * VFu.topRows(n) + dt * VFu.bottomRows(n);
-    Qu = ConstMap<N, 1>(d.Lu.data(), nu);
-    lazyProduct<true>(Qu, Qu, A_uT, Gtv);
-    Qxu = ConstMap<NX, N>(d.Lxu.data(), nx, nu);
-    Qxu.topRows(n) += VFu.topRows(n);
-    Qxu.bottomRows(n) += dt * VFu.topRows(n) + VFu.bottomRows(n);
+    const auto VFu_q = VFu.template topRows<N>(n), VFu_v = VFu.template bottomRows<N>(n);
+    GtVFu = c * VFu_q + dt * VFu_v;
+    lazyProduct<true>(Qu, ConstMap<N, 1>(d.Lu.data(), nu), A_uT, Gtv);
+    ConstMap<NX, N> Lxu(d.Lxu.data(), nx, nu);
+    Qxu.template topRows<N>(n) = Lxu.template topRows<N>(n) + VFu_q;
+    Qxu.template bottomRows<N>(n) = Lxu.template bottomRows<N>(n) + (dt * VFu_q + VFu_v);
     lazyProduct<true>(Qxu, Qxu, A_xT, GtVFu);
-    Quu = ConstMap<N, N>(d.Luu.data(), nu, nu);
-    lazyProduct<true>(Quu, Quu, A_uT, GtVFu);
+    lazyProduct<true>(Quu, ConstMap<N, N>(d.Luu.data(), nu, nu), A_uT, GtVFu);
   }
 
   // V_x = Q_x + Q_xu k, V_xx = Q_xx + Q_xu K.
