@@ -13,14 +13,36 @@
 
 namespace cfmpc {
 namespace {
-// ½(V_xx + V_xxᵀ) in place: V_xx is symmetric in exact arithmetic, not after rounding in Q_xu K.
-void symmetrize(Eigen::MatrixXd& m) {
-  for (Eigen::Index j = 0; j < m.cols(); ++j)
-    for (Eigen::Index i = j + 1; i < m.rows(); ++i) {
-      const double mean = 0.5 * (m(i, j) + m(j, i));
-      m(i, j) = mean;
-      m(j, i) = mean;
+// ½(V_xx + V_xxᵀ) in place: V_xx is symmetric in exact arithmetic, not after rounding in Q_xu K. With the
+// size N fixed (the arms' 14 and 12) the loops unroll; the arithmetic is the same.
+template <int N>
+void symmetrizeOfSize(Eigen::MatrixXd& m) {
+  const Eigen::Index n = N == Eigen::Dynamic ? m.rows() : N;
+  double* a = m.data();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      const double mean = 0.5 * (a[i + j * n] + a[j + i * n]);
+      a[i + j * n] = mean;
+      a[j + i * n] = mean;
     }
+}
+
+void symmetrize(Eigen::MatrixXd& m) {
+  if (m.rows() == 14) symmetrizeOfSize<14>(m);
+  else if (m.rows() == 12) symmetrizeOfSize<12>(m);
+  else symmetrizeOfSize<Eigen::Dynamic>(m);
+}
+
+// K = (Kᵀ)ᵀ, a copy: with the sizes fixed (nu x nx = 7 x 14, 6 x 12) it unrolls instead of paying the
+// dynamic transpose's index arithmetic on each entry.
+void transposeInto(const Eigen::MatrixXd& K_transposed, Eigen::MatrixXd& K) {
+  const Eigen::Index nx = K_transposed.rows(), nu = K_transposed.cols();
+  if (nx == 14 && nu == 7)
+    Eigen::Map<Eigen::Matrix<double, 7, 14>>(K.data()) = Eigen::Map<const Eigen::Matrix<double, 14, 7>>(K_transposed.data()).transpose();
+  else if (nx == 12 && nu == 6)
+    Eigen::Map<Eigen::Matrix<double, 6, 12>>(K.data()) = Eigen::Map<const Eigen::Matrix<double, 12, 6>>(K_transposed.data()).transpose();
+  else
+    K = K_transposed.transpose();
 }
 
 // A NaN or ∞ anywhere makes the sum non-finite: one pass of additions, several times cheaper than
@@ -214,7 +236,7 @@ bool BoxFddp::computePolicy(int t) {
   if (status == BoxQpStatus::NotPositiveDefinite || status == BoxQpStatus::LineSearchFailed) return false;
   w.K_transposed = -w.Qxu;
   w.box_qp.solveFreeOnTheRight(w.K_transposed);
-  K = w.K_transposed.transpose();
+  transposeInto(w.K_transposed, K);
   return true;
 }
 
