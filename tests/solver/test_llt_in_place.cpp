@@ -50,6 +50,42 @@ TEST(LltInPlace, FactorIsEigensBitForBit) {
     }
 }
 
+template <int N>
+void checkSolve(std::mt19937& rng) {
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0), exponent(-3.0, 3.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    Eigen::MatrixXd A = randomSpd(rng, N, trial % 2 == 0 ? 1e-3 : 0.0);
+    Eigen::VectorXd b(N);
+    for (int i = 0; i < N; ++i) b(i) = mantissa(rng) * std::pow(10.0, exponent(rng));
+    if (trial % 3 == 0 && N > 2) {  // the box-QP's masked matrix and a direction zero where clamped
+      const int clamped = trial % N;
+      A.row(clamped).setZero();
+      A.col(clamped).setZero();
+      A(clamped, clamped) = 1.0;
+      b(clamped) = 0.0;
+    }
+    if (trial % 5 == 1) b(0) = 0.0;  // an exact zero Eigen's forward solve skips
+    ASSERT_TRUE(detail::lltInPlace(A));
+    Eigen::VectorXd expected = b, actual = b;
+    A.triangularView<Eigen::Lower>().solveInPlace(expected);
+    A.adjoint().triangularView<Eigen::Upper>().solveInPlace(expected);
+    detail::lltSolveInPlace<N>(A, actual.data());
+    ASSERT_EQ(std::memcmp(actual.data(), expected.data(), sizeof(double) * N), 0) << "n = " << N << ", trial " << trial;
+  }
+}
+
+TEST(LltInPlace, VectorSolveIsEigensBitForBit) {
+  std::mt19937 rng(6);
+  checkSolve<1>(rng);
+  checkSolve<2>(rng);
+  checkSolve<3>(rng);
+  checkSolve<4>(rng);
+  checkSolve<5>(rng);
+  checkSolve<6>(rng);
+  checkSolve<7>(rng);
+  checkSolve<8>(rng);
+}
+
 TEST(LltInPlace, FailsWhereEigenReportsANumericalIssueOrANaNPivot) {
   Eigen::MatrixXd indefinite(3, 3);
   indefinite << 4, 2, 0, 2, 1, 0, 0, 0, 1;  // second pivot exactly zero

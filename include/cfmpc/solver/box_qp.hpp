@@ -101,9 +101,14 @@ class BoxQp {
  private:
   template <class Hessian>
   bool factorizeFree(const Eigen::MatrixBase<Hessian>& H);
-  // rhs ← H̃⁻¹ rhs by the two triangular solves of Eigen's LLT::solveInPlace.
+  // rhs ← H̃⁻¹ rhs by the two triangular solves of Eigen's LLT::solveInPlace (for a vector at the arms'
+  // sizes, detail::lltSolveInPlace: the same rounding without Eigen's dispatch).
   template <class Rhs>
   void solveWithFactor(Eigen::MatrixBase<Rhs>& rhs) const {
+    if constexpr (Rhs::ColsAtCompileTime == 1 && detail::denseColumnMajor<Rhs>) {
+      if (rhs.size() == 7 && rhs.derived().innerStride() == 1) return detail::lltSolveInPlace<7>(factor_, rhs.derived().data());
+      if (rhs.size() == 6 && rhs.derived().innerStride() == 1) return detail::lltSolveInPlace<6>(factor_, rhs.derived().data());
+    }
     factor_.triangularView<Eigen::Lower>().solveInPlace(rhs);
     factor_.adjoint().triangularView<Eigen::Upper>().solveInPlace(rhs);
   }
