@@ -4,6 +4,8 @@ cfmpc_add_test(test_dynamics_argument_size test_argument_size.cpp)
 cfmpc_add_test(test_dynamics_coriolis_transpose test_coriolis_transpose.cpp)
 # The Cholesky kernels bit for bit against the plain loops they replaced.
 cfmpc_add_test(test_dynamics_cholesky test_cholesky.cpp)
+# The backward sweep's B_k entry by entry against its Eigen form, bit for bit.
+cfmpc_add_test(test_dynamics_coriolis_matrix test_coriolis_matrix.cpp)
 
 # Against Orocos KDL (reference chain built from the URDF by tests/reference/kdl_chain.cpp).
 find_package(orocos_kdl REQUIRED)

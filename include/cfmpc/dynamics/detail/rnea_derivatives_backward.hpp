@@ -14,24 +14,53 @@ namespace cfmpc {
 namespace detail {
 
 // B_k = ½(İ_k − h_k ×̄), with İ the time derivative of the world inertia: the centre of mass moves
-// with ċ = v + ω × c and the world-axes rotational inertia with İ_c = [ω]× I_c − I_c [ω]×.
-// Written into B in place rather than returned: the 6×6 result is then not built in a temporary and
-// copied into data.subtree_coriolis (the same values, one copy of 36 doubles fewer per link).
+// with ċ = v + ω × c and the world-axes rotational inertia with İ_c = [ω]× I_c − I_c [ω]×:
+//   B = ½ [[0, −([m ċ]× + [h_lin]×)], [[m ċ]× − [h_lin]×, A + Aᵀ − m (c ċᵀ + ċ cᵀ) + 2 m (ċ·c) 1 − [h_ang]×]],
+// A = [ω]× I_c, whose columns are ω × I_c,j ([ω]× I_c − I_c [ω]× = A + Aᵀ for a symmetric I_c;
+// [ċ]×[c]× + [c]×[ċ]× = c ċᵀ + ċ cᵀ − 2 (ċ·c) 1).
+// Entry by entry in scalars, in place: Eigen's 3 x 3 temporaries (skew matrices, outer products) were
+// written as scalars and read back as pairs, which stalls store forwarding. Each entry is the same
+// expression, bracketed as Eigen evaluated it (tests/dynamics/test_coriolis_matrix.cpp keeps the Eigen
+// form and compares bit for bit): a cross product (a₁b₂ − a₂b₁, …), the dot ċ·c as (ċ₀c₀ + ċ₁c₁) + ċ₂c₂,
+// the skew matrices' zeros and negations as written (−0.5 (0 + 0) is −0).
 inline void coriolisMatrix(const Inertia& I, const Vector6d& velocity, const Vector6d& momentum, Matrix6d& B) {
-  const Eigen::Vector3d w = velocity.tail<3>();
-  const Eigen::Vector3d c = I.com, c_dot = pointVelocityOf(velocity, I.com);
-  // [ω]× I_c − I_c [ω]× = A + Aᵀ with A = [ω]× I_c (I_c symmetric), A's columns ω × I_c,j.
-  Eigen::Matrix3d A;
-  for (int j = 0; j < 3; ++j) A.col(j) = w.cross(I.rotational_inertia.col(j));
-  // [ċ]×[c]× + [c]×[ċ]× = c ċᵀ + ċ cᵀ − 2 (ċ·c) 1.
-  Eigen::Matrix3d bottom_right = A + A.transpose() - I.mass * (c * c_dot.transpose() + c_dot * c.transpose());
-  bottom_right.diagonal().array() += 2.0 * I.mass * c_dot.dot(c);
-  bottom_right -= skew(momentum.tail<3>());
-  const Eigen::Matrix3d mCdot = skew(I.mass * c_dot), F = skew(momentum.head<3>());
-  B.topLeftCorner<3, 3>().setZero();
-  B.topRightCorner<3, 3>() = -0.5 * (mCdot + F);
-  B.bottomLeftCorner<3, 3>() = 0.5 * (mCdot - F);
-  B.bottomRightCorner<3, 3>() = 0.5 * bottom_right;
+  const double w0 = velocity(3), w1 = velocity(4), w2 = velocity(5);
+  const double c0 = I.com(0), c1 = I.com(1), c2 = I.com(2);
+  const double m = I.mass;
+  // ċ = v + ω × c
+  const double cd0 = velocity(0) + (w1 * c2 - w2 * c1);
+  const double cd1 = velocity(1) + (w2 * c0 - w0 * c2);
+  const double cd2 = velocity(2) + (w0 * c1 - w1 * c0);
+  const Eigen::Matrix3d& Ic = I.rotational_inertia;
+  double A[3][3];  // A[i][j] = (ω × I_c,j)_i
+  for (int j = 0; j < 3; ++j) {
+    A[0][j] = w1 * Ic(2, j) - w2 * Ic(1, j);
+    A[1][j] = w2 * Ic(0, j) - w0 * Ic(2, j);
+    A[2][j] = w0 * Ic(1, j) - w1 * Ic(0, j);
+  }
+  const double c[3] = {c0, c1, c2}, cd[3] = {cd0, cd1, cd2};
+  double br[3][3];
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) br[i][j] = (A[i][j] + A[j][i]) - m * (c[i] * cd[j] + cd[i] * c[j]);
+  const double diagonal = 2.0 * m * ((cd0 * c0 + cd1 * c1) + cd2 * c2);
+  for (int i = 0; i < 3; ++i) br[i][i] += diagonal;
+  // − [h_ang]×, zeros on the diagonal
+  const double ha0 = momentum(3), ha1 = momentum(4), ha2 = momentum(5);
+  br[0][0] -= 0.0, br[0][1] -= -ha2, br[0][2] -= ha1;
+  br[1][0] -= ha2, br[1][1] -= 0.0, br[1][2] -= -ha0;
+  br[2][0] -= -ha1, br[2][1] -= ha0, br[2][2] -= 0.0;
+  // [m ċ]× and [h_lin]×, entry (i, j) of skew(x) being 0, −x₂, x₁ / x₂, 0, −x₀ / −x₁, x₀, 0 by rows.
+  const double mc0 = m * cd0, mc1 = m * cd1, mc2 = m * cd2;
+  const double h0 = momentum(0), h1 = momentum(1), h2 = momentum(2);
+  const double skew_mc[3][3] = {{0.0, -mc2, mc1}, {mc2, 0.0, -mc0}, {-mc1, mc0, 0.0}};
+  const double skew_h[3][3] = {{0.0, -h2, h1}, {h2, 0.0, -h0}, {-h1, h0, 0.0}};
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) {
+      B(i, j) = 0.0;
+      B(i, j + 3) = -0.5 * (skew_mc[i][j] + skew_h[i][j]);
+      B(i + 3, j) = 0.5 * (skew_mc[i][j] - skew_h[i][j]);
+      B(i + 3, j + 3) = 0.5 * br[i][j];
+    }
 }
 
 // The backward sweep of the derivatives, once the forward pass (placements, S, Ṡ, v, a, world
