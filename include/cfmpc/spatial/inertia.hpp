@@ -58,12 +58,21 @@ struct OriginInertia {
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();           // h = m c
   Eigen::Matrix3d rotational = Eigen::Matrix3d::Zero();       // I_O
 
+  // I_O = I_c − h cᵀ + (h·c) 1, entry by entry in scalars (Eigen's outer-product temporary, written as
+  // scalars and read back as pairs, stalled store forwarding), each entry as Eigen bracketed it:
+  // I_c,ij − h_i c_j, then + (h₀c₀ + h₁c₁) + h₂c₂ on the diagonal (tests/spatial/test_inertia.cpp keeps
+  // the Eigen form and compares bit for bit).
   static OriginInertia of(const Inertia& I) {
     OriginInertia out;
     out.mass = I.mass;
-    out.moment = I.mass * I.com;
-    out.rotational = I.rotational_inertia - out.moment * I.com.transpose();
-    out.rotational.diagonal().array() += out.moment.dot(I.com);
+    const double c[3] = {I.com(0), I.com(1), I.com(2)};
+    const double h[3] = {I.mass * c[0], I.mass * c[1], I.mass * c[2]};
+    const double h_dot_c = (h[0] * c[0] + h[1] * c[1]) + h[2] * c[2];
+    for (int j = 0; j < 3; ++j) {
+      out.moment(j) = h[j];
+      for (int i = 0; i < 3; ++i) out.rotational(i, j) = I.rotational_inertia(i, j) - h[i] * c[j];
+      out.rotational(j, j) += h_dot_c;
+    }
     return out;
   }
   OriginInertia& operator+=(const OriginInertia& other) {
