@@ -41,5 +41,18 @@ TEST(OriginInertia, OfIsTheEigenFormBitForBit) {
   }
 }
 
+TEST(DotAsEigen, IsVector6dDotBitForBit) {
+  std::mt19937 rng(62);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0), exponent(-4.0, 4.0);
+  const auto draw = [&] { return mantissa(rng) * std::pow(10.0, exponent(rng)); };
+  for (int trial = 0; trial < 20000; ++trial) {
+    Vector6d a, b;
+    for (int i = 0; i < 6; ++i) a(i) = draw(), b(i) = draw();
+    if (trial % 3 == 1) a.head<3>().setZero();
+    const double expected = a.dot(b), actual = dotAsEigen(a, b.data());
+    ASSERT_EQ(std::memcmp(&actual, &expected, sizeof(double)), 0) << trial;
+  }
+}
+
 }  // namespace
 }  // namespace cfmpc

@@ -37,6 +37,13 @@ inline Vector6d forceCross(const Vector6d& m, const Vector6d& f) {
   return out;
 }
 
+// a·b for a 6-vector and six scalars, bracketed as Eigen 3.4's Vector6d::dot sums it (three packets of two
+// lanes, the first added to the sum of the other two, then the lanes): for callers whose b is just computed,
+// which Eigen's dot would first store and reload (tests/spatial/test_inertia.cpp compares the two).
+inline double dotAsEigen(const Vector6d& a, const double* b) {
+  return (a(0) * b[0] + (a(2) * b[2] + a(4) * b[4])) + (a(1) * b[1] + (a(3) * b[3] + a(5) * b[5]));
+}
+
 // Linear velocity, at a world point, of the motion m: v + w × point.
 inline Eigen::Vector3d pointVelocityOf(const Vector6d& m, const Eigen::Vector3d& point) {
   return m.head<3>() + m.tail<3>().cross(point);

@@ -23,11 +23,15 @@ inline void gravityPass(const Model& model, Data& data, bool with_derivatives) {
     subtree_mass += body.mass;
     subtree_moment += body.mass * data.link_placement[K].act(body.com);
     const Vector6d& S = data.motion_subspace[K];
-    Vector6d F;
-    F.head<3>() = -subtree_mass * g;
-    F.tail<3>() = -subtree_moment.cross(g);
-    data.gravity_torque(k - 1) = S.dot(F);
+    // F = (−m^c g; −h^c × g) in scalars, and g_k = S·F summed as Eigen's Vector6d::dot sums it: F built
+    // in memory as scalars and read back as pairs by the dot stalled store forwarding.
+    const double f[6] = {-subtree_mass * g(0), -subtree_mass * g(1), -subtree_mass * g(2),
+                         -(subtree_moment(1) * g(2) - subtree_moment(2) * g(1)),
+                         -(subtree_moment(2) * g(0) - subtree_moment(0) * g(2)),
+                         -(subtree_moment(0) * g(1) - subtree_moment(1) * g(0))};
+    data.gravity_torque(k - 1) = dotAsEigen(S, f);
     if (!with_derivatives) continue;
+    const Vector6d F(f);
     const Eigen::Vector3d w = S.tail<3>();
     const Eigen::Vector3d psi = w.cross(g);
     // The linear part of I^c_k S_k, m^c_k s_k − h^c_k × ω_k, kept for the rows below, and Ψ̈_k.
