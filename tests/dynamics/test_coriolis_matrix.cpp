@@ -53,5 +53,32 @@ TEST(CoriolisMatrix, IsTheEigenFormBitForBit) {
   }
 }
 
+Vector6d referenceInertiaTimes(const Inertia& I, const Vector6d& motion) {
+  Vector6d out;
+  out.head<3>() = I.mass * (motion.head<3>() - I.com.cross(motion.tail<3>()));
+  out.tail<3>() = I.rotational_inertia * motion.tail<3>() + I.com.cross(out.head<3>());
+  return out;
+}
+
+TEST(InertiaTimes, IsTheEigenFormBitForBit) {
+  std::mt19937 rng(52);
+  std::uniform_real_distribution<double> mantissa(-1.0, 1.0), exponent(-3.0, 2.0);
+  const auto draw = [&] { return mantissa(rng) * std::pow(10.0, exponent(rng)); };
+  for (int trial = 0; trial < 20000; ++trial) {
+    Inertia I;
+    I.mass = std::abs(draw());
+    I.com = Eigen::Vector3d(draw(), draw(), draw());
+    Eigen::Matrix3d R;
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) R(i, j) = draw();
+    I.rotational_inertia = R * R.transpose();
+    Vector6d motion;
+    for (int i = 0; i < 6; ++i) motion(i) = draw();
+    if (trial % 4 == 1) motion.tail<3>().setZero();
+    const Vector6d expected = referenceInertiaTimes(I, motion), actual = detail::inertiaTimes(I, motion);
+    ASSERT_EQ(std::memcmp(actual.data(), expected.data(), sizeof(double) * 6), 0) << "trial " << trial;
+  }
+}
+
 }  // namespace
 }  // namespace cfmpc

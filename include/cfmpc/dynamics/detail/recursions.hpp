@@ -59,10 +59,22 @@ inline void jointStep(const Joint& joint, const Transform& parent, double qk, Tr
 
 // h = I m for a world-axes inertia (mass m, com c, I_c about com):
 // linear m (v − c × ω), angular I_c ω + c × linear.
+// In scalars, each entry bracketed as the Eigen form it replaced (a cross product (a₁b₂ − a₂b₁, …); the
+// 3 x 3 product's rows 0 and 1 summed in order, row 2 by halves, as Eigen's lazy product evaluates a pair
+// of rows and then the odd one), so that its Vector3d temporaries are not stored and reloaded
+// (tests/dynamics/test_coriolis_matrix.cpp compares it with the Eigen form bit for bit).
 inline Vector6d inertiaTimes(const Inertia& I, const Vector6d& motion) {
+  const double c0 = I.com(0), c1 = I.com(1), c2 = I.com(2);
+  const double w0 = motion(3), w1 = motion(4), w2 = motion(5);
+  const double l0 = I.mass * (motion(0) - (c1 * w2 - c2 * w1));
+  const double l1 = I.mass * (motion(1) - (c2 * w0 - c0 * w2));
+  const double l2 = I.mass * (motion(2) - (c0 * w1 - c1 * w0));
+  const Eigen::Matrix3d& R = I.rotational_inertia;
+  const double r0 = (R(0, 0) * w0 + R(0, 1) * w1) + R(0, 2) * w2;
+  const double r1 = (R(1, 0) * w0 + R(1, 1) * w1) + R(1, 2) * w2;
+  const double r2 = R(2, 0) * w0 + (R(2, 1) * w1 + R(2, 2) * w2);
   Vector6d out;
-  out.head<3>() = I.mass * (motion.head<3>() - I.com.cross(motion.tail<3>()));
-  out.tail<3>() = I.rotational_inertia * motion.tail<3>() + I.com.cross(out.head<3>());
+  out << l0, l1, l2, r0 + (c1 * l2 - c2 * l1), r1 + (c2 * l0 - c0 * l2), r2 + (c0 * l1 - c1 * l0);
   return out;
 }
 
