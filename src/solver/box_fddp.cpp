@@ -8,18 +8,41 @@
 #include <string>
 
 #include "cfmpc/solver/detail/backward_pass_kernels.hpp"
+#include "cfmpc/solver/detail/matrix_vector_product.hpp"
 #include "cfmpc/solver/warm_start.hpp"
 
 namespace cfmpc {
 namespace {
-// ½(V_xx + V_xxᵀ) in place: V_xx is symmetric in exact arithmetic, not after rounding in Q_xu K.
-void symmetrize(Eigen::MatrixXd& m) {
-  for (Eigen::Index j = 0; j < m.cols(); ++j)
-    for (Eigen::Index i = j + 1; i < m.rows(); ++i) {
-      const double mean = 0.5 * (m(i, j) + m(j, i));
-      m(i, j) = mean;
-      m(j, i) = mean;
+// ½(V_xx + V_xxᵀ) in place: V_xx is symmetric in exact arithmetic, not after rounding in Q_xu K. With the
+// size N fixed (the arms' 14 and 12) the loops unroll; the arithmetic is the same.
+template <int N>
+void symmetrizeOfSize(Eigen::MatrixXd& m) {
+  const Eigen::Index n = N == Eigen::Dynamic ? m.rows() : N;
+  double* a = m.data();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      const double mean = 0.5 * (a[i + j * n] + a[j + i * n]);
+      a[i + j * n] = mean;
+      a[j + i * n] = mean;
     }
+}
+
+void symmetrize(Eigen::MatrixXd& m) {
+  if (m.rows() == 14) symmetrizeOfSize<14>(m);
+  else if (m.rows() == 12) symmetrizeOfSize<12>(m);
+  else symmetrizeOfSize<Eigen::Dynamic>(m);
+}
+
+// K = (Kᵀ)ᵀ, a copy: with the sizes fixed (nu x nx = 7 x 14, 6 x 12) it unrolls instead of paying the
+// dynamic transpose's index arithmetic on each entry.
+void transposeInto(const Eigen::MatrixXd& K_transposed, Eigen::MatrixXd& K) {
+  const Eigen::Index nx = K_transposed.rows(), nu = K_transposed.cols();
+  if (nx == 14 && nu == 7)
+    Eigen::Map<Eigen::Matrix<double, 7, 14>>(K.data()) = Eigen::Map<const Eigen::Matrix<double, 14, 7>>(K_transposed.data()).transpose();
+  else if (nx == 12 && nu == 6)
+    Eigen::Map<Eigen::Matrix<double, 6, 12>>(K.data()) = Eigen::Map<const Eigen::Matrix<double, 12, 6>>(K_transposed.data()).transpose();
+  else
+    K = K_transposed.transpose();
 }
 
 // A NaN or ∞ anywhere makes the sum non-finite: one pass of additions, several times cheaper than
@@ -213,7 +236,7 @@ bool BoxFddp::computePolicy(int t) {
   if (status == BoxQpStatus::NotPositiveDefinite || status == BoxQpStatus::LineSearchFailed) return false;
   w.K_transposed = -w.Qxu;
   w.box_qp.solveFreeOnTheRight(w.K_transposed);
-  K = w.K_transposed.transpose();
+  transposeInto(w.K_transposed, K);
   return true;
 }
 
@@ -241,7 +264,7 @@ bool BoxFddp::backwardPass() {
     if (feasible_) {
       Vx_next_ = Vx_[t + 1];
     } else {
-      Vxx_gap_[t + 1].noalias() = Vxx_[t + 1] * gaps_[t + 1];
+      detail::matrixVectorProduct<false>(Vxx_[t + 1], gaps_[t + 1], Vxx_gap_[t + 1]);
       Vx_next_ = Vx_[t + 1] + Vxx_gap_[t + 1];
     }
     const EulerStepStructure& euler = d.euler;
@@ -258,7 +281,7 @@ bool BoxFddp::backwardPass() {
       detail::withNodeKernels(nx_, w.Qu.size(), [&](auto kernels) {
         decltype(kernels)::updateValue(w.Qx, w.Qxx, w.Qxu, k_[t], K_[t], Vx_[t], Vxx_[t]);
       });
-      w.Quu_k.noalias() = w.Quu * k_[t];
+      detail::matrixVectorProduct<false>(w.Quu, k_[t], w.Quu_k);
       control_gradient_ += w.Qu.dot(k_[t]);
       control_curvature_ += k_[t].dot(w.Quu_k);
     }
@@ -268,7 +291,7 @@ bool BoxFddp::backwardPass() {
   gap_gradient_ = 0.0;
   gap_curvature_ = 0.0;
   if (!feasible_) {
-    Vxx_gap_[0].noalias() = Vxx_[0] * gaps_[0];
+    detail::matrixVectorProduct<false>(Vxx_[0], gaps_[0], Vxx_gap_[0]);
     for (size_t t = 0; t <= T; ++t) {
       gap_gradient_ += gaps_[t].dot(Vx_[t]);
       gap_curvature_ += gaps_[t].dot(Vxx_gap_[t]);
@@ -325,7 +348,7 @@ bool BoxFddp::tryStep(double alpha, double& trial_cost, double& gap_step_product
     state_step_ = xs_try_[t] - xs_[t];
     if (!feasible_) gap_step_product += Vxx_gap_[t].dot(state_step_);
     us_try_[t] = us_[t] + alpha * k_[t];
-    us_try_[t].noalias() += K_[t] * state_step_;
+    detail::matrixVectorProduct<true>(K_[t], state_step_, us_try_[t]);
     if (model.hasControlLimits()) us_try_[t] = us_try_[t].cwiseMax(model.controlLower()).cwiseMin(model.controlUpper());
     model.calc(data, xs_try_[t], us_try_[t]);
     if (!std::isfinite(data.cost) || !data.xnext.allFinite()) return false;
