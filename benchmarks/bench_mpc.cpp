@@ -18,7 +18,7 @@
 //   BM_MpcUpdateContacts/contacts:0..7   BM_MpcUpdate with up to one contact per link (links 3, 7, then
 //                                        4, 5, 6, 2, 1: tests/support/benchmark_ocp.hpp);
 //   BM_MpcUpdateScenario/obstacle|hybrid every update of the scenario's closed loop, its own settings.
-// Counters: per-call median and worst wall time [µs], the rate 1e3 / median [kHz], mean solver
+// Counters: per-call median, 99th percentile and worst wall time [µs], the rate 1e3 / median [kHz], mean solver
 // iterations and active contacts per update, the fraction of updates that converged.
 //
 // Usage: cfmpc_bench_mpc [benchmark flags] [--scenario-dir=DIR] [--scenario-seconds=S] [path/to/lwr4plus.urdf]
@@ -83,6 +83,15 @@ double median(std::vector<double>& v) {
   const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
   std::nth_element(v.begin(), mid, v.end());
   return *mid;
+}
+
+// The q-quantile (0 < q < 1) of the calls' times: the smallest time that at least a fraction q of
+// the calls do not exceed.
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  const auto at = v.begin() + static_cast<std::ptrdiff_t>(std::ceil(q * static_cast<double>(v.size())) - 1.0);
+  std::nth_element(v.begin(), at, v.end());
+  return *at;
 }
 
 // Times updates 1, 2, … of the recording through a Controller carried along, so that each is
@@ -156,8 +165,10 @@ void replay(benchmark::State& state, const Recording& recording, bool scenario, 
     }
   }
   const double worst = call_us.empty() ? std::nan("") : *std::max_element(call_us.begin(), call_us.end());
+  const double p99 = quantile(call_us, 0.99);
   const double mid = median(call_us);
   state.counters["median_us"] = mid;
+  state.counters["p99_us"] = p99;
   state.counters["worst_us"] = worst;
   state.counters["rate_kHz"] = 1e3 / mid;
   state.counters["solver_iterations"] = iterations / n;
