@@ -19,6 +19,7 @@
 #include "cfmpc/estimation/disturbance_estimator.hpp"
 #include "cfmpc/estimation/gravity_parameter_estimator.hpp"
 #include "cfmpc/estimation/joint_torque_feedback.hpp"
+#include "cfmpc/estimation/joint_velocity_filter.hpp"
 #include "cfmpc/estimation/link_surface.hpp"
 #include "cfmpc/estimation/momentum_observer.hpp"
 #include "cfmpc/estimation/proprioceptive_contact_estimator.hpp"
@@ -513,6 +514,34 @@ void bindOffsetFree(py::module_& m) {
       .def_property_readonly("settings", &JointTorqueFeedback::settings, py::return_value_policy::copy);
 }
 
+void bindVelocityFilter(py::module_& m) {
+  py::class_<JointVelocityFilterSettings>(m, "JointVelocityFilterSettings")
+      .def(py::init<>())
+      .def_readwrite("cutoff_frequency", &JointVelocityFilterSettings::cutoff_frequency)
+      .def_readwrite("sample_period", &JointVelocityFilterSettings::sample_period);
+
+  py::class_<JointVelocityFilter>(m, "JointVelocityFilter",
+                                  "The joint velocity from encoder readings: their backward difference, low-passed at first order.")
+      .def(py::init<int, const JointVelocityFilterSettings&>(), py::arg("nq"),
+           py::arg("settings") = JointVelocityFilterSettings{})
+      .def(
+          "reset",
+          [](JointVelocityFilter& f, py::handle q, py::handle v) {
+            const Eigen::Index n = f.velocity().size();
+            f.reset(toVector(q, "q", n), toVector(v, "v", n));
+          },
+          py::arg("q"), py::arg("v"), "Starts from readings q and a known velocity v.")
+      .def(
+          "update",
+          [](JointVelocityFilter& f, py::handle q) {
+            return Eigen::VectorXd(f.update(toVector(q, "q", f.velocity().size())));
+          },
+          py::arg("q"), "One sample later: the readings q; returns v_hat [rad/s] (non-finite q changes nothing).")
+      .def_property_readonly("velocity", [](const JointVelocityFilter& f) { return Eigen::VectorXd(f.velocity()); })
+      .def_property_readonly("gain", &JointVelocityFilter::gain, "beta = 1 - exp(-2 pi f_c dt)")
+      .def_property_readonly("settings", &JointVelocityFilter::settings, py::return_value_policy::copy);
+}
+
 }  // namespace
 
 void bindEstimation(py::module_& m) {
@@ -521,6 +550,7 @@ void bindEstimation(py::module_& m) {
   bindGravity(m);
   bindProprioceptive(m);
   bindOffsetFree(m);
+  bindVelocityFilter(m);
 }
 
 }  // namespace cfmpc_python

@@ -12,6 +12,7 @@
 #include "bindings.hpp"
 #include "cfmpc/sim/contact_feedback_channel.hpp"
 #include "cfmpc/sim/contact_material.hpp"
+#include "cfmpc/sim/joint_encoder.hpp"
 #include "cfmpc/sim/environment.hpp"
 #include "cfmpc/sim/obstacle.hpp"
 #include "cfmpc/sim/plant.hpp"
@@ -38,6 +39,19 @@ void resetPlant(Plant& plant, py::handle q, py::handle v, double time) {
 }  // namespace
 
 void bindSim(py::module_& m) {
+  py::class_<JointEncoderSettings>(m, "JointEncoderSettings")
+      .def(py::init<>())
+      .def_readwrite("resolution", &JointEncoderSettings::resolution)
+      .def_readwrite("noise", &JointEncoderSettings::noise)
+      .def_readwrite("seed", &JointEncoderSettings::seed);
+  py::class_<JointEncoder>(m, "JointEncoder", "Joint encoders: readings on the resolution's grid, then white noise.")
+      .def(py::init<int, const JointEncoderSettings&>(), py::arg("nq"), py::arg("settings") = JointEncoderSettings{})
+      .def("reset", &JointEncoder::reset)
+      .def(
+          "read", [](JointEncoder& e, py::handle q) { return Eigen::VectorXd(e.read(toVector(q, "q", e.last().size()))); },
+          py::arg("q"), "The readings of the true angles q [rad].")
+      .def_property_readonly("settings", &JointEncoder::settings, py::return_value_policy::copy);
+
   py::class_<TrueContact> truth(m, "TrueContact", "The contact the world really makes on one link.");
   truth.def(py::init<>())
       .def_readwrite("link", &TrueContact::link)

@@ -283,3 +283,25 @@ def test_arrays_of_any_order_and_dtype(model):
     observer = cfmpc.MomentumObserver(model)
     observer.reset(list(Q), np.zeros(7, dtype=np.int32))
     assert observer.update(Q[::-1][::-1], ZERO, cfmpc.gravity_torque(model, Q)).shape == (7,)
+
+
+def test_encoder_readings_lie_on_the_grid_and_the_filter_follows_a_ramp():
+    settings = cfmpc.JointEncoderSettings()
+    settings.resolution = 1e-3
+    encoder = cfmpc.JointEncoder(2, settings)
+    q = np.array([0.12345, -0.0016])
+    np.testing.assert_array_equal(encoder.read(q), [0.123, -0.002])
+    velocity = cfmpc.JointVelocityFilter(2)
+    beta = 1.0 - np.exp(-2.0 * np.pi * 100.0 * 1e-3)
+    assert velocity.gain == pytest.approx(beta, rel=1e-15)
+    rate = np.array([0.8, -1.5])
+    velocity.reset(np.zeros(2), np.zeros(2))
+    for k in range(1, 50):
+        v = velocity.update(rate * k * 1e-3)
+        np.testing.assert_allclose(v, rate * (1.0 - (1.0 - beta) ** k), rtol=0, atol=1e-9)
+    with pytest.raises(ValueError, match="q"):
+        velocity.update(np.zeros(3))
+    bad = cfmpc.JointVelocityFilterSettings()
+    bad.cutoff_frequency = 600.0
+    with pytest.raises(ValueError, match="cutoff_frequency"):
+        cfmpc.JointVelocityFilter(7, bad)

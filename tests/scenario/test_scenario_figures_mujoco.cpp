@@ -101,6 +101,25 @@ TEST(MujocoScenarioFigures, ObstacleOnMujocosRigidContactThatGripsStaysBelowTheB
   EXPECT_GT(normal_only.onset.max_after_impact_N, 30.0);
 }
 
+// The second arm's obstacle (iiwa_obstacle.yaml, its box as the file gives it), shortened as the
+// LWR's: link 3 below the barrier with feedback, far above it without.
+TEST(MujocoScenarioFigures, IiwaObstacleWithFeedbackStaysBelowTheBarrier) {
+  const ScenarioSummary s = runScenario(loadScenario(test::kIiwaObstacle, onMujoco(test::shortObstacle())));
+  std::cout << toText(s);
+  EXPECT_EQ(s.plant, "mujoco");
+  test::expectObstacleBelowTheBarrier(s);
+}
+
+TEST(MujocoScenarioFigures, IiwaObstacleWithoutFeedbackPushesHard) {
+  auto overrides = onMujoco(test::shortObstacle());
+  overrides.push_back("controller.use_contact_feedback=false");
+  const ScenarioSummary s = runScenario(loadScenario(test::kIiwaObstacle, overrides));
+  std::cout << toText(s);
+  ASSERT_FALSE(s.plant_failed);
+  EXPECT_EQ(s.max_contact_force_link, 3);
+  EXPECT_GE(s.max_contact_force_N, 40.0);
+}
+
 TEST(MujocoScenarioFigures, FrictionlessHybridReachesThePaperFigures) {
   auto overrides = onMujoco(test::shortHybrid());
   overrides.push_back("world.obstacles.0.material.friction_coefficient=0");
